@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(hobos VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Release unless the caller chooses otherwise (-DCMAKE_BUILD_TYPE=Debug).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HOBOS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HOBOS_BUILD_BENCH "Build the benchmarks under bench/" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+# Warnings for our own targets only.
+function(hobos_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+# hobos_add_layer(<name> DEPS ...): one library target per layer (DESIGN.md), built from
+# the .cpp files of src/hobos/<name>/.
+function(hobos_add_layer name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/hobos/${name}/*.cpp)
+  add_library(hobos_${name} ${sources})
+  add_library(hobos::${name} ALIAS hobos_${name})
+  target_include_directories(hobos_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(hobos_${name} PUBLIC ${ARG_DEPS})
+  hobos_warnings(hobos_${name})
+endfunction()
+
+add_subdirectory(src/hobos)
+add_subdirectory(apps)
+
+if(HOBOS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HOBOS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

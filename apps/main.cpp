@@ -1,0 +1,202 @@
+// The `hobos` command line: parsing and printing only; the work is in the library.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "hobos/core/error.h"
+#include "hobos/io/rgbd_dataset.h"
+#include "hobos/io/seven_scenes_writer.h"
+#include "hobos/mission/map_job.h"
+#include "hobos/sim/demo_world.h"
+
+namespace fs = std::filesystem;
+using namespace hobos;
+
+namespace {
+
+// A one-line progress bar on stderr (redrawn in place on a terminal, every 10% otherwise).
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2)) {}
+  void operator()(std::size_t done, std::size_t total) {
+    const int percent = total ? int(100 * done / total) : 100;
+    if (!tty_ && percent / 10 == last_decile_ && done != total) return;
+    last_decile_ = percent / 10;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int filled = percent * 30 / 100;
+    std::fprintf(stderr, "%s%s [%.*s%*s] %3d%% %zu/%zu  %.1f s%s", tty_ ? "\r" : "",
+                 label_.c_str(), filled, "##############################", 30 - filled, "",
+                 percent, done, total, elapsed, (tty_ && done != total) ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  int last_decile_ = -1;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// The built-in sequence: the demo room rendered along its loop, written in the 7-Scenes
+// layout so that it is read back like any recorded dataset.
+fs::path writeDemoDataset(const fs::path& out, int frames) {
+  const fs::path dir = out / "demo-dataset";
+  fs::create_directories(dir);
+  const sim::AnalyticScene scene = sim::demoRoom();
+  const PinholeIntrinsics K = sim::demoCamera();
+  const std::vector<Transform> poses = sim::demoTrajectory(frames);
+  io::writeSevenScenesIntrinsics(dir, K);
+  ProgressBar bar("rendering demo");
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    io::writeSevenScenesFrame(dir, i, scene.renderDepth(K, poses[i]), poses[i]);
+    bar(i + 1, poses.size());
+  }
+  return dir;
+}
+
+struct MapOptions {
+  fs::path dataset;
+  fs::path out = "hobos-output";
+  float voxel_m = 0.05f;
+  float truncation_m = 0.5f;
+  float min_range_m = 0.5f;
+  float max_range_m = 5.0f;
+  double patch_distance_m = 3.0;
+  double patch_angle_deg = 90.0;
+  std::size_t patch_frames = 0;
+  std::size_t max_frames = 0;
+  std::size_t frame_step = 1;
+  int threads = 0;
+  bool carve = false;
+  std::string weight = "quadratic";
+  std::string distance = "projective";
+  int demo_frames = 120;
+};
+
+void addMapCommand(CLI::App& app, MapOptions& o) {
+  CLI::App* map = app.add_subcommand(
+      "map",
+      "Integrate an RGB-D sequence into a manifold TSDF map (patches), and write meshes, the "
+      "map file and stats.json. Without --dataset, a built-in demo room is rendered first.");
+  map->add_option("--dataset", o.dataset,
+                  "Folder in the 7-Scenes/3DMatch layout (camera-intrinsics.txt, "
+                  "frame-NNNNNN.depth.png, frame-NNNNNN.pose.txt) or the TUM RGB-D layout "
+                  "(depth.txt, groundtruth.txt)")
+      ->check(CLI::ExistingDirectory);
+  map->add_option("--out", o.out, "Output folder (created if needed)")->capture_default_str();
+  map->add_option("--voxel", o.voxel_m, "Voxel size in metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  map->add_option("--truncation", o.truncation_m, "Truncation distance d_max in metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  map->add_option("--min-range", o.min_range_m, "Ignore depth below this, metres")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  map->add_option("--max-range", o.max_range_m, "Ignore depth above this, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  map->add_option("--patch-distance", o.patch_distance_m,
+                  "New patch after this translation from the patch origin, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  map->add_option("--patch-angle", o.patch_angle_deg,
+                  "New patch after this rotation from the patch origin, degrees")
+      ->check(CLI::Range(0.1, 360.0))
+      ->capture_default_str();
+  map->add_option("--patch-frames", o.patch_frames, "New patch after this many frames (0: no limit)")
+      ->capture_default_str();
+  map->add_option("--frames", o.max_frames, "Integrate at most this many frames (0: all)")
+      ->capture_default_str();
+  map->add_option("--step", o.frame_step, "Integrate every n-th frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  map->add_option("--threads", o.threads, "Integration threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  map->add_flag("--carve", o.carve,
+                "Carve free space (integrate d = d_max in front of the band) instead of the "
+                "paper's rule of skipping |d| > d_max");
+  map->add_option("--weight", o.weight, "Measurement weight: quadratic (1/z^2 with drop-off) or constant")
+      ->check(CLI::IsMember({"quadratic", "constant"}))
+      ->capture_default_str();
+  map->add_option("--distance", o.distance,
+                  "Signed distance: projective (along the optical axis) or plane (to the "
+                  "surface's tangent plane)")
+      ->check(CLI::IsMember({"projective", "plane"}))
+      ->capture_default_str();
+  map->add_option("--demo-frames", o.demo_frames, "Frames of the built-in demo sequence")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+}
+
+int runMap(const MapOptions& o) {
+  mission::MapJobConfig config;
+  config.map.voxel_size_m = o.voxel_m;
+  config.map.integrator.truncation_m = o.truncation_m;
+  config.map.integrator.min_range_m = o.min_range_m;
+  config.map.integrator.max_range_m = o.max_range_m;
+  config.map.integrator.carve_free_space = o.carve;
+  config.map.integrator.num_threads = o.threads;
+  config.map.integrator.weight_mode =
+      o.weight == "constant" ? tsdf::WeightMode::kConstant : tsdf::WeightMode::kQuadraticDecay;
+  config.map.integrator.distance_mode = o.distance == "plane" ? tsdf::DistanceMode::kPointToPlane
+                                                              : tsdf::DistanceMode::kProjective;
+  config.map.lifetime.max_translation_m = o.patch_distance_m;
+  config.map.lifetime.max_rotation_rad = o.patch_angle_deg * M_PI / 180.0;
+  config.map.lifetime.max_frames = o.patch_frames;
+  config.max_frames = o.max_frames;
+  config.frame_step = o.frame_step;
+  std::string error;
+  if (!config.map.isValid(&error)) throw InputError("invalid mapping options: " + error);
+
+  fs::create_directories(o.out);
+  const fs::path dataset = o.dataset.empty() ? writeDemoDataset(o.out, o.demo_frames) : o.dataset;
+  const auto sequence = io::openRgbdDataset(dataset);
+  std::printf("dataset %s: %zu frames, %dx%d px\n", dataset.c_str(), sequence->size(),
+              sequence->intrinsics().width_px, sequence->intrinsics().height_px);
+
+  manifold::ManifoldMap map(config.robot, config.map);
+  ProgressBar bar("mapping");
+  mission::MapJobResult result =
+      mission::integrateSequence(*sequence, config, map, std::ref(bar));
+  mission::writeMapOutputs(o.out, map, config, result);
+
+  std::printf(
+      "frames %zu, patches %zu, blocks %zu, observed voxels %zu, TSDF memory %.1f MiB\n"
+      "integration %.1f ms/frame (%.2f s), mesh %zu triangles (%.2f s)\n"
+      "wrote %s/map.ply, %s/patches/, %s/map.hmap (%.1f MiB), %s/stats.json\n",
+      result.frames, result.patches, result.blocks, result.observed_voxels,
+      result.memory_bytes / 1048576.0,
+      result.frames ? 1000.0 * result.seconds.integrate_s / result.frames : 0.0,
+      result.seconds.integrate_s, result.mesh_triangles, result.seconds.mesh_s, o.out.c_str(),
+      o.out.c_str(), o.out.c_str(), result.map_file_bytes / 1048576.0, o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"HOBOS: a fleet of robots that explores, maps and searches a space together."};
+  app.require_subcommand(1);
+  MapOptions map_options;
+  addMapCommand(app, map_options);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (app.got_subcommand("map")) return runMap(map_options);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "hobos: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hobos: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

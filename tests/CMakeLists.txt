@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per layer folder, from every .cpp in it.
+foreach(layer core tsdf manifold io sim mission)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(test_sources)
+    add_executable(test_${layer} ${test_sources})
+    target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
+    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    hobos_warnings(test_${layer})
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
