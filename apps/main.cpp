@@ -31,9 +31,9 @@ class ProgressBar {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const int filled = percent * 30 / 100;
-    std::fprintf(stderr, "%s%s [%.*s%*s] %3d%% %zu/%zu  %.1f s%s", tty_ ? "\r" : "",
-                 label_.c_str(), filled, "##############################", 30 - filled, "",
-                 percent, done, total, elapsed, (tty_ && done != total) ? "" : "\n");
+    std::fprintf(stderr, "%s%s [%.*s%*s] %3d%% %zu/%zu  %.1f s%s", tty_ ? "\r" : "", label_.c_str(),
+                 filled, "##############################", 30 - filled, "", percent, done, total,
+                 elapsed, (tty_ && done != total) ? "" : "\n");
     std::fflush(stderr);
   }
 
@@ -111,7 +111,8 @@ void addMapCommand(CLI::App& app, MapOptions& o) {
                   "New patch after this rotation from the patch origin, degrees")
       ->check(CLI::Range(0.1, 360.0))
       ->capture_default_str();
-  map->add_option("--patch-frames", o.patch_frames, "New patch after this many frames (0: no limit)")
+  map->add_option("--patch-frames", o.patch_frames,
+                  "New patch after this many frames (0: no limit)")
       ->capture_default_str();
   map->add_option("--frames", o.max_frames, "Integrate at most this many frames (0: all)")
       ->capture_default_str();
@@ -124,7 +125,8 @@ void addMapCommand(CLI::App& app, MapOptions& o) {
   map->add_flag("--carve", o.carve,
                 "Carve free space (integrate d = d_max in front of the band) instead of the "
                 "paper's rule of skipping |d| > d_max");
-  map->add_option("--weight", o.weight, "Measurement weight: quadratic (1/z^2 with drop-off) or constant")
+  map->add_option("--weight", o.weight,
+                  "Measurement weight: quadratic (1/z^2 with drop-off) or constant")
       ->check(CLI::IsMember({"quadratic", "constant"}))
       ->capture_default_str();
   map->add_option("--distance", o.distance,
@@ -147,8 +149,8 @@ int runMap(const MapOptions& o) {
   config.map.integrator.num_threads = o.threads;
   config.map.integrator.weight_mode =
       o.weight == "constant" ? tsdf::WeightMode::kConstant : tsdf::WeightMode::kQuadraticDecay;
-  config.map.integrator.distance_mode = o.distance == "plane" ? tsdf::DistanceMode::kPointToPlane
-                                                              : tsdf::DistanceMode::kProjective;
+  config.map.integrator.distance_mode =
+      o.distance == "plane" ? tsdf::DistanceMode::kPointToPlane : tsdf::DistanceMode::kProjective;
   config.map.lifetime.max_translation_m = o.patch_distance_m;
   config.map.lifetime.max_rotation_rad = o.patch_angle_deg * M_PI / 180.0;
   config.map.lifetime.max_frames = o.patch_frames;
@@ -165,8 +167,7 @@ int runMap(const MapOptions& o) {
 
   manifold::ManifoldMap map(config.robot, config.map);
   ProgressBar bar("mapping");
-  mission::MapJobResult result =
-      mission::integrateSequence(*sequence, config, map, std::ref(bar));
+  mission::MapJobResult result = mission::integrateSequence(*sequence, config, map, std::ref(bar));
   mission::writeMapOutputs(o.out, map, config, result);
 
   std::printf(

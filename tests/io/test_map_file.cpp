@@ -1,5 +1,3 @@
-#include "hobos/io/map_file.h"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,6 +5,7 @@
 
 #include "hobos/core/error.h"
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/map_file.h"
 #include "support/scenes.h"
 
 namespace hobos::io {
@@ -15,8 +14,7 @@ namespace fs = std::filesystem;
 
 struct MapFile : ::testing::Test {
   void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("hobos_map_test_" + std::to_string(std::random_device{}()));
+    dir = fs::temp_directory_path() / ("hobos_map_test_" + std::to_string(std::random_device{}()));
     fs::create_directories(dir);
   }
   void TearDown() override { fs::remove_all(dir); }

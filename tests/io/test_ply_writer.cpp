@@ -1,5 +1,3 @@
-#include "hobos/io/ply_writer.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,6 +12,7 @@
 #include <vector>
 
 #include "hobos/core/error.h"
+#include "hobos/io/ply_writer.h"
 
 namespace hobos::io {
 namespace {
@@ -43,13 +42,15 @@ TriangleMesh randomMesh(bool normals, bool colors, std::uint32_t seed = 7) {
   const int num_vertices = 500;
   for (int i = 0; i < num_vertices; ++i) {
     mesh.vertices.emplace_back(coordinate(random), coordinate(random), coordinate(random));
-    if (normals) mesh.normals.push_back(Vec3f(coordinate(random), coordinate(random), 1.0f).normalized());
+    if (normals)
+      mesh.normals.push_back(Vec3f(coordinate(random), coordinate(random), 1.0f).normalized());
     if (colors)
-      mesh.colors.push_back(Rgb8{std::uint8_t(byte(random)), std::uint8_t(byte(random)),
-                                 std::uint8_t(byte(random))});
+      mesh.colors.push_back(
+          Rgb8{std::uint8_t(byte(random)), std::uint8_t(byte(random)), std::uint8_t(byte(random))});
   }
   std::uniform_int_distribution<std::uint32_t> index(0, num_vertices - 1);
-  for (int i = 0; i < 900; ++i) mesh.triangles.push_back({index(random), index(random), index(random)});
+  for (int i = 0; i < 900; ++i)
+    mesh.triangles.push_back({index(random), index(random), index(random)});
   return mesh;
 }
 

@@ -63,7 +63,8 @@ TEST_F(PrivateManager, NewPatchAfterNinetyDegreesOrNFrames) {
   ManifoldMap map(1, testConfig());
   int terminations = 0;
   for (int i = 0; i <= 12; ++i)  // 10 degrees per frame
-    terminations += integrate(map, slidingPose(1.0, i * 10.0 * M_PI / 180.0)).terminated.has_value();
+    terminations +=
+        integrate(map, slidingPose(1.0, i * 10.0 * M_PI / 180.0)).terminated.has_value();
   EXPECT_EQ(terminations, 1);  // at 100 degrees
   EXPECT_EQ(map.privateMap().find({1, 1})->lifetime.frames, 3u);
 
@@ -106,9 +107,10 @@ TEST_F(PrivateManager, MovingATerminatedPatchMovesOnlyItsMeshAndQueries) {
   const TriangleMesh old_before = worldMesh(*map.privateMap().find(old_key));
   const TriangleMesh active_before = worldMesh(*map.privateMap().find(active_key));
   const Vec3d probe(0.5, 1.9, 1.5);
-  const float distance_before = tsdf::interpolate(
-      map.privateMap().find(old_key)->tsdf,
-      map.privateMap().find(old_key)->T_world_patch.inverse() * probe)->distance_m;
+  const float distance_before =
+      tsdf::interpolate(map.privateMap().find(old_key)->tsdf,
+                        map.privateMap().find(old_key)->T_world_patch.inverse() * probe)
+          ->distance_m;
 
   Transform shift = Transform::Identity();
   shift.translation() = Vec3d(0.0, 0.0, 0.3);
@@ -121,14 +123,16 @@ TEST_F(PrivateManager, MovingATerminatedPatchMovesOnlyItsMeshAndQueries) {
   ASSERT_EQ(old_after.vertices.size(), old_before.vertices.size());
   for (std::size_t i = 0; i < old_after.vertices.size(); ++i)
     EXPECT_LT((old_after.vertices[i].cast<double>() - shift * old_before.vertices[i].cast<double>())
-                  .norm(), 1e-5);
+                  .norm(),
+              1e-5);
   const TriangleMesh active_after = worldMesh(*map.privateMap().find(active_key));
   ASSERT_EQ(active_after.vertices.size(), active_before.vertices.size());
   for (std::size_t i = 0; i < active_after.vertices.size(); ++i)
     EXPECT_EQ(active_after.vertices[i], active_before.vertices[i]);
   // The query at the moved point gives what the old point gave.
   const Patch& old_patch = *map.privateMap().find(old_key);
-  const auto moved_sample = tsdf::interpolate(old_patch.tsdf, old_patch.T_world_patch.inverse() * (shift * probe));
+  const auto moved_sample =
+      tsdf::interpolate(old_patch.tsdf, old_patch.T_world_patch.inverse() * (shift * probe));
   ASSERT_TRUE(moved_sample.has_value());
   EXPECT_NEAR(moved_sample->distance_m, distance_before, 1e-5);
 }

@@ -1,10 +1,9 @@
-#include "hobos/tsdf/delta_codec.h"
-
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "hobos/core/error.h"
+#include "hobos/tsdf/delta_codec.h"
 #include "hobos/tsdf/integrator.h"
 #include "hobos/tsdf/weight_filter.h"
 #include "support/scenes.h"
@@ -77,8 +76,8 @@ TEST_F(DeltaTest, DamagedBytesAreRejectedAndChangeNothing) {
     EXPECT_THROW(applyDelta(target, damaged), InputError) << what;
     expectSameVoxels(before, target);
   };
-  for (std::size_t cut : {std::size_t(0), std::size_t(3), std::size_t(10), bytes.size() / 2,
-                          bytes.size() - 1})
+  for (std::size_t cut :
+       {std::size_t(0), std::size_t(3), std::size_t(10), bytes.size() / 2, bytes.size() - 1})
     expectRejected(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + cut), "truncated");
   std::mt19937 rng(7);
   for (int trial = 0; trial < 200; ++trial) {

@@ -1,12 +1,11 @@
-#include "hobos/tsdf/integrator.h"
-
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
+#include "hobos/tsdf/integrator.h"
 #include "support/scenes.h"
 
 namespace hobos::tsdf {
@@ -135,9 +134,7 @@ TEST(Integrator, FrontoParallelPlaneIsExactInTheBand) {
     for (int i = 0; i < kVoxelsPerBlock; ++i) {
       const Voxel& v = block->voxels[i];
       if (v.weight == 0.0f) continue;
-      const VoxelIndex local(i % kBlockVoxels, (i / kBlockVoxels) % kBlockVoxels,
-                             i / (kBlockVoxels * kBlockVoxels));
-      const Vec3d center = layer.voxelCenter(index * kBlockVoxels + local);
+      const Vec3d center = layer.voxelCenter(globalVoxelIndex(index, i));
       EXPECT_NEAR(v.distance_m, scene.signedDistance(center), 1e-5);
       EXPECT_LE(std::abs(v.distance_m), config.truncation_m + 1e-6);
     }
@@ -166,8 +163,8 @@ TEST(Integrator, IgnoresInvalidAndOutOfRangeDepth) {
   DepthImage depth(K.width_px, K.height_px);
   for (float& z : depth.depth_m) z = std::numeric_limits<float>::quiet_NaN();
   depth.at(3, 3) = 0.0f;
-  depth.at(4, 4) = 0.3f;   // under min range
-  depth.at(5, 5) = 7.0f;   // over max range
+  depth.at(4, 4) = 0.3f;  // under min range
+  depth.at(5, 5) = 7.0f;  // over max range
   depth.at(6, 6) = std::numeric_limits<float>::infinity();
   TsdfLayer layer(0.05f);
   const auto stats =
@@ -208,9 +205,7 @@ std::vector<Vec3d> zeroCrossings(const TsdfLayer& layer) {
     for (int i = 0; i < kVoxelsPerBlock; ++i) {
       const Voxel& v = block->voxels[i];
       if (v.weight == 0.0f) continue;
-      const VoxelIndex voxel = index * kBlockVoxels + VoxelIndex(i % kBlockVoxels,
-                                                                (i / kBlockVoxels) % kBlockVoxels,
-                                                                i / (kBlockVoxels * kBlockVoxels));
+      const VoxelIndex voxel = globalVoxelIndex(index, i);
       for (int axis = 0; axis < 3; ++axis) {
         const Voxel* n = layer.findVoxel(voxel + VoxelIndex::Unit(axis));
         if (!n || n->weight == 0.0f || (v.distance_m > 0.0f) == (n->distance_m > 0.0f)) continue;
@@ -249,11 +244,10 @@ SphereErrors reconstructSphere(DistanceMode mode) {
     for (int i = 0; i < kVoxelsPerBlock; ++i) {
       const Voxel& v = block->voxels[i];
       if (v.weight == 0.0f) continue;
-      const VoxelIndex idx = index * kBlockVoxels + VoxelIndex(i % kBlockVoxels,
-                                                              (i / kBlockVoxels) % kBlockVoxels,
-                                                              i / (kBlockVoxels * kBlockVoxels));
+      const VoxelIndex idx = globalVoxelIndex(index, i);
       const double truth = scene.signedDistance(layer.voxelCenter(idx));
-      if (std::abs(truth) < voxel) errors.band_voxels.push_back(std::abs(v.distance_m - truth) / voxel);
+      if (std::abs(truth) < voxel)
+        errors.band_voxels.push_back(std::abs(v.distance_m - truth) / voxel);
     }
   return errors;
 }

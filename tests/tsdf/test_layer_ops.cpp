@@ -54,7 +54,7 @@ TEST(WeightFilter, DeletesLightVoxelsThenEmptyBlocks) {
   TsdfLayer layer(0.1f);
   fill(layer, {0, 0, 0}, {1, 0, 0}, [](const Vec3d&) { return 0.0; });
   for (Voxel& v : layer.findBlock({1, 0, 0})->voxels) v.weight = 0.01f;  // all light
-  layer.findBlock({0, 0, 0})->at(1, 2, 3).weight = 0.02f;                 // one light voxel
+  layer.findBlock({0, 0, 0})->at(1, 2, 3).weight = 0.02f;                // one light voxel
   const std::uint64_t before = layer.generation();
   const auto stats = filterByWeight(layer, 0.05f);
   EXPECT_EQ(stats.removed_voxels, std::size_t(kVoxelsPerBlock + 1));

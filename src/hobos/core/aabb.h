@@ -42,9 +42,7 @@ struct Aabb {
     out.max = max.cwiseMin(other.max);
     return out;
   }
-  [[nodiscard]] double volume() const {
-    return empty() ? 0.0 : (max - min).prod();
-  }
+  [[nodiscard]] double volume() const { return empty() ? 0.0 : (max - min).prod(); }
 };
 
 }  // namespace hobos

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <span>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -24,6 +25,9 @@ class ByteWriter {
     const std::size_t at = bytes_.size();
     bytes_.resize(at + sizeof(T));
     std::memcpy(bytes_.data() + at, &value, sizeof(T));
+  }
+  void putMagic(std::string_view magic) {
+    for (const char c : magic) put(c);
   }
   void putBytes(std::span<const std::uint8_t> data) {
     const std::size_t at = bytes_.size();
@@ -59,6 +63,11 @@ class ByteReader {
   [[nodiscard]] std::size_t offset() const { return offset_; }
   [[nodiscard]] std::size_t remaining() const { return data_.size() - offset_; }
   [[nodiscard]] const std::string& source() const { return source_; }
+  // Reads len(magic) bytes and fails with "not a <what> (bad magic)" unless they match.
+  void expectMagic(std::string_view magic, const char* what) {
+    for (const char expected : magic)
+      if (get<char>("magic") != expected) fail(std::string("not a ") + what + " (bad magic)");
+  }
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(source_ + ": " + what + " (at byte " + std::to_string(offset_) + ")");
   }

@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 
 void writeFileAtomically(const fs::path& path, const std::function<void(std::ostream&)>& write) {
   static std::atomic<unsigned> counter{0};
-  const fs::path temporary = path.string() + ".tmp." + std::to_string(::getpid()) + "." +
-                             std::to_string(counter++);
+  const fs::path temporary =
+      path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   try {
     {
       std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
@@ -32,8 +32,9 @@ void writeFileAtomically(const fs::path& path, const std::function<void(std::ost
     }
     std::error_code ec;
     fs::rename(temporary, path, ec);
-    if (ec) throw InputError("cannot rename " + temporary.string() + " to " + path.string() +
-                             ": " + ec.message());
+    if (ec)
+      throw InputError("cannot rename " + temporary.string() + " to " + path.string() + ": " +
+                       ec.message());
   } catch (...) {
     std::error_code ignored;
     fs::remove(temporary, ignored);

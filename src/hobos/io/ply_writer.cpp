@@ -341,11 +341,12 @@ class PlyParser {
         }
       }
       mesh.vertices[row] = Vec3f(float(values[x]), float(values[y]), float(values[z]));
-      if (has_normals) mesh.normals[row] = Vec3f(float(values[nx]), float(values[ny]), float(values[nz]));
+      if (has_normals)
+        mesh.normals[row] = Vec3f(float(values[nx]), float(values[ny]), float(values[nz]));
       if (has_colors)
-        mesh.colors[row] = Rgb8{static_cast<std::uint8_t>(values[r]),
-                                static_cast<std::uint8_t>(values[g]),
-                                static_cast<std::uint8_t>(values[b])};
+        mesh.colors[row] =
+            Rgb8{static_cast<std::uint8_t>(values[r]), static_cast<std::uint8_t>(values[g]),
+                 static_cast<std::uint8_t>(values[b])};
     }
   }
 
@@ -435,8 +436,6 @@ void writePly(const fs::path& path, const TriangleMesh& mesh) {
   });
 }
 
-TriangleMesh readPly(const fs::path& path) {
-  return PlyParser(path, readFileBytes(path)).parse();
-}
+TriangleMesh readPly(const fs::path& path) { return PlyParser(path, readFileBytes(path)).parse(); }
 
 }  // namespace hobos::io

@@ -164,8 +164,8 @@ Transform readPoseMatrixFile(const std::filesystem::path& file, double tolerance
     for (int c = 0; c < 4; ++c) {
       const double value = detail::parseNumber(fields[c], file, line_number, "pose entry");
       if (!std::isfinite(value)) {
-        throw InputError(detail::where(file, line_number) + ": pose entry is not finite: '" +
-                         line + "'");
+        throw InputError(detail::where(file, line_number) + ": pose entry is not finite: '" + line +
+                         "'");
       }
       matrix(int(rows), c) = value;
     }

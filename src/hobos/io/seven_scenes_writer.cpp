@@ -1,10 +1,9 @@
 #include "hobos/io/seven_scenes_writer.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "hobos/core/error.h"

@@ -7,7 +7,7 @@
 namespace hobos::manifold {
 namespace {
 
-constexpr char kMagic[4] = {'H', 'O', 'B', 'M'};
+constexpr std::string_view kMagic = "HOBM";
 constexpr std::uint16_t kVersion = 1;
 
 }  // namespace
@@ -21,8 +21,8 @@ std::vector<const Patch*> ManifoldMap::allPatches() const {
 
 std::optional<tsdf::TsdfSample> ManifoldMap::sample(const Vec3d& p_world) const {
   double weighted_distance = 0.0, weight = 0.0;
-  for (const PatchManager* manager : {static_cast<const PatchManager*>(&private_),
-                                      static_cast<const PatchManager*>(&public_)})
+  for (const PatchManager* manager :
+       {static_cast<const PatchManager*>(&private_), static_cast<const PatchManager*>(&public_)})
     for (const Patch* patch : manager->patchesContaining(p_world)) {
       const auto s = tsdf::interpolate(patch->tsdf, patch->T_world_patch.inverse() * p_world);
       if (!s) continue;
@@ -34,7 +34,7 @@ std::optional<tsdf::TsdfSample> ManifoldMap::sample(const Vec3d& p_world) const 
 }
 
 Rgb8 robotColor(RobotId robot) {
-  static constexpr Rgb8 kPalette[] = {{230, 97, 1},  {27, 120, 200}, {60, 170, 70},
+  static constexpr Rgb8 kPalette[] = {{230, 97, 1},   {27, 120, 200}, {60, 170, 70},
                                       {200, 50, 140}, {240, 190, 30}, {120, 80, 200},
                                       {20, 180, 180}, {150, 90, 40}};
   return kPalette[robot % (sizeof(kPalette) / sizeof(kPalette[0]))];
@@ -67,7 +67,7 @@ TriangleMesh ManifoldMap::mesh() const {
 
 std::vector<std::uint8_t> encodeManifoldMap(const ManifoldMap& map) {
   ByteWriter out;
-  for (char c : kMagic) out.put(c);
+  out.putMagic(kMagic);
   out.put<std::uint16_t>(kVersion);
   out.put<std::uint16_t>(0);
   out.put<std::uint32_t>(map.robot());
@@ -93,8 +93,7 @@ ManifoldMap decodeManifoldMap(std::span<const std::uint8_t> bytes, const Private
     throw InputError(source + ": checksum mismatch, the map file is damaged");
 
   ByteReader in(bytes.first(bytes.size() - 4), source);
-  for (char c : kMagic)
-    if (in.get<char>("magic") != c) in.fail("not a HOBOS map (bad magic)");
+  in.expectMagic(kMagic, "HOBOS map");
   if (const auto version = in.get<std::uint16_t>("version"); version != kVersion)
     in.fail("unsupported map version " + std::to_string(version));
   if (in.get<std::uint16_t>("reserved") != 0) in.fail("reserved field is not zero");
@@ -124,8 +123,8 @@ ManifoldMap decodeManifoldMap(std::span<const std::uint8_t> bytes, const Private
       map.publicMap().apply(update);
       continue;
     }
-    auto patch = std::make_unique<Patch>(update.key, update.T_world_patch,
-                                         update.delta.voxel_size_m);
+    auto patch =
+        std::make_unique<Patch>(update.key, update.T_world_patch, update.delta.voxel_size_m);
     patch->lifetime = update.lifetime;
     patch->active = false;  // a loaded map continues in a new patch
     tsdf::applyDelta(patch->tsdf, update.delta);

@@ -17,8 +17,7 @@ namespace hobos::manifold {
 
 class ManifoldMap {
  public:
-  ManifoldMap(RobotId robot, PrivateMapConfig config)
-      : private_(robot, config) {}
+  ManifoldMap(RobotId robot, PrivateMapConfig config) : private_(robot, config) {}
 
   [[nodiscard]] RobotId robot() const { return private_.robot(); }
   [[nodiscard]] PrivatePatchManager& privateMap() { return private_; }

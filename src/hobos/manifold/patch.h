@@ -10,9 +10,9 @@
 namespace hobos::manifold {
 
 struct PatchLifetime {
-  std::size_t frames = 0;               // depth maps integrated
-  double max_translation_m = 0.0;       // largest sensor displacement from the patch origin
-  double max_rotation_rad = 0.0;        // largest sensor rotation from the patch origin
+  std::size_t frames = 0;          // depth maps integrated
+  double max_translation_m = 0.0;  // largest sensor displacement from the patch origin
+  double max_rotation_rad = 0.0;   // largest sensor rotation from the patch origin
   double first_time_s = 0.0, last_time_s = 0.0;
 };
 

@@ -8,7 +8,7 @@
 namespace hobos::manifold {
 namespace {
 
-constexpr char kMagic[4] = {'H', 'O', 'B', 'P'};
+constexpr std::string_view kMagic = "HOBP";
 constexpr std::uint16_t kVersion = 1;
 
 }  // namespace
@@ -20,7 +20,7 @@ PatchUpdate makePatchUpdate(const Patch& patch, std::uint64_t since_generation) 
 
 std::vector<std::uint8_t> encodePatchUpdate(const PatchUpdate& update) {
   ByteWriter out;
-  for (char c : kMagic) out.put(c);
+  out.putMagic(kMagic);
   out.put<std::uint16_t>(kVersion);
   out.put<std::uint16_t>(update.active ? 1 : 0);
   out.put<std::uint32_t>(update.key.robot);
@@ -37,8 +37,7 @@ std::vector<std::uint8_t> encodePatchUpdate(const PatchUpdate& update) {
 
 PatchUpdate decodePatchUpdate(std::span<const std::uint8_t> bytes, const std::string& source) {
   ByteReader in(bytes, source);
-  for (char c : kMagic)
-    if (in.get<char>("magic") != c) in.fail("not a HOBOS patch update (bad magic)");
+  in.expectMagic(kMagic, "HOBOS patch update");
   if (const auto version = in.get<std::uint16_t>("version"); version != kVersion)
     in.fail("unsupported patch update version " + std::to_string(version));
   PatchUpdate update;

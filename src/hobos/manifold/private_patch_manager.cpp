@@ -24,12 +24,9 @@ PrivatePatchManager::PrivatePatchManager(RobotId robot, PrivateMapConfig config)
   assert(config_.isValid(nullptr));
 }
 
-const Patch* PrivatePatchManager::activePatch() const {
-  return active_ ? find(*active_) : nullptr;
-}
+const Patch* PrivatePatchManager::activePatch() const { return active_ ? find(*active_) : nullptr; }
 
-bool PrivatePatchManager::lifetimeEnded(const Patch& patch,
-                                        const Transform& T_patch_sensor) const {
+bool PrivatePatchManager::lifetimeEnded(const Patch& patch, const Transform& T_patch_sensor) const {
   const PatchLifetimeConfig& limits = config_.lifetime;
   if (limits.max_frames > 0 && patch.lifetime.frames >= limits.max_frames) return true;
   if (T_patch_sensor.translation().norm() > limits.max_translation_m) return true;

@@ -14,13 +14,13 @@
 namespace hobos::manifold {
 
 struct PatchLifetimeConfig {
-  double max_translation_m = 3.0;             // paper: 3 m
+  double max_translation_m = 3.0;                          // paper: 3 m
   double max_rotation_rad = 0.5 * 3.14159265358979323846;  // paper: 90 degrees
-  std::size_t max_frames = 0;                 // 0: no frame limit (the paper used none)
+  std::size_t max_frames = 0;  // 0: no frame limit (the paper used none)
 };
 
 struct PrivateMapConfig {
-  float voxel_size_m = 0.05f;  // paper: 5 cm
+  float voxel_size_m = 0.05f;         // paper: 5 cm
   tsdf::IntegratorConfig integrator;  // paper: d_max 50 cm, range 0.5-5 m
   PatchLifetimeConfig lifetime;
   // Weight filter on termination: a voxel seen once from 4.5 m or farther (w < 0.05) goes.

@@ -5,8 +5,8 @@ namespace hobos::manifold {
 Patch& PublicPatchManager::apply(const PatchUpdate& update) {
   Patch* patch = find(update.key);
   if (!patch) {
-    patch = &insert(std::make_unique<Patch>(update.key, update.T_world_patch,
-                                            update.delta.voxel_size_m));
+    patch = &insert(
+        std::make_unique<Patch>(update.key, update.T_world_patch, update.delta.voxel_size_m));
   }
   tsdf::applyDelta(patch->tsdf, update.delta);
   patch->T_world_patch = update.T_world_patch;

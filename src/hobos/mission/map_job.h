@@ -29,8 +29,8 @@ struct MapJobResult {
   std::size_t patches = 0;
   std::size_t blocks = 0;
   std::size_t observed_voxels = 0;
-  std::size_t memory_bytes = 0;     // TSDF blocks and hash tables
-  std::size_t delta_bytes = 0;      // what the terminated patches cost to broadcast
+  std::size_t memory_bytes = 0;  // TSDF blocks and hash tables
+  std::size_t delta_bytes = 0;   // what the terminated patches cost to broadcast
   std::size_t mesh_triangles = 0;
   std::size_t map_file_bytes = 0;
   StageTimes seconds;

@@ -39,6 +39,15 @@ struct BlockIndexHash {
   return x + kBlockVoxels * (y + kBlockVoxels * z);
 }
 
+// Local coordinates of the voxel at a linear index, and its global index in a block.
+[[nodiscard]] inline VoxelIndex localVoxelIndex(int linear) {
+  return {linear % kBlockVoxels, (linear / kBlockVoxels) % kBlockVoxels,
+          linear / (kBlockVoxels * kBlockVoxels)};
+}
+[[nodiscard]] inline VoxelIndex globalVoxelIndex(const BlockIndex& block, int linear) {
+  return block * kBlockVoxels + localVoxelIndex(linear);
+}
+
 struct Block {
   std::array<Voxel, kVoxelsPerBlock> voxels{};
   std::uint64_t changed_generation = 0;  // layer generation of the last change

@@ -3,17 +3,20 @@
 #include <zstd.h>
 
 #include <cmath>
+#include <cstring>
 #include <unordered_set>
 
 #include "hobos/core/bytes.h"
+#include "hobos/core/crc32.h"
 
 namespace hobos::tsdf {
 namespace {
 
-constexpr char kMagic[4] = {'H', 'O', 'B', 'D'};
+constexpr std::string_view kMagic = "HOBD";
 constexpr std::uint16_t kVersion = 1;
 constexpr int kMaxBlockCoordinate = 1 << 20;  // about +-8 km at 1 cm voxels
-constexpr std::size_t kBlockRecordBytes = 3 * sizeof(std::int32_t) + sizeof(Voxel) * kVoxelsPerBlock;
+constexpr std::size_t kBlockRecordBytes =
+    3 * sizeof(std::int32_t) + sizeof(Voxel) * kVoxelsPerBlock;
 constexpr std::size_t kPayloadHeaderBytes = 4 + 2 + 2 + 8 + 8 + 4 + 4;
 
 void putIndex(ByteWriter& out, const BlockIndex& index) {
@@ -61,10 +64,11 @@ std::vector<std::uint8_t> encodeDelta(const LayerDelta& delta, int zstd_level) {
 
   const std::vector<std::uint8_t>& raw = payload.bytes();
   ByteWriter out;
-  for (char c : kMagic) out.put(c);
+  out.putMagic(kMagic);
   out.put<std::uint16_t>(kVersion);
   out.put<std::uint16_t>(0);
   out.put<std::uint64_t>(raw.size());
+  out.put<std::uint32_t>(0);  // crc32 of the zstd frame, filled in below
   std::vector<std::uint8_t>& bytes = out.bytes();
   const std::size_t header = bytes.size();
   bytes.resize(header + ZSTD_compressBound(raw.size()));
@@ -77,6 +81,9 @@ std::vector<std::uint8_t> encodeDelta(const LayerDelta& delta, int zstd_level) {
   ZSTD_freeCCtx(cctx);
   if (ZSTD_isError(written)) throw std::runtime_error(ZSTD_getErrorName(written));
   bytes.resize(header + written);
+  // zstd's own checksum covers the decompressed bytes only; this one catches any damage.
+  const std::uint32_t crc = crc32(std::span(bytes).subspan(header));
+  std::memcpy(bytes.data() + header - sizeof(crc), &crc, sizeof(crc));
   return std::move(bytes);
 }
 
@@ -87,23 +94,26 @@ std::vector<std::uint8_t> encodeDelta(const TsdfLayer& layer, std::uint64_t sinc
 
 LayerDelta decodeDelta(std::span<const std::uint8_t> bytes, const std::string& source) {
   ByteReader frame(bytes, source);
-  for (char c : kMagic)
-    if (frame.get<char>("magic") != c) frame.fail("not a HOBOS TSDF delta (bad magic)");
+  frame.expectMagic(kMagic, "HOBOS TSDF delta");
   if (const auto version = frame.get<std::uint16_t>("version"); version != kVersion)
     frame.fail("unsupported delta version " + std::to_string(version));
   if (frame.get<std::uint16_t>("reserved") != 0) frame.fail("reserved field is not zero");
   const auto raw_size = frame.get<std::uint64_t>("payload size");
+  const auto crc = frame.get<std::uint32_t>("checksum");
   const std::span<const std::uint8_t> compressed = frame.take(frame.remaining(), "payload");
+  if (crc32(compressed) != crc) frame.fail("checksum mismatch, the delta is damaged");
 
   // The declared size must match the zstd frame's own, so no size is trusted blindly.
-  const unsigned long long frame_size = ZSTD_getFrameContentSize(compressed.data(), compressed.size());
+  const unsigned long long frame_size =
+      ZSTD_getFrameContentSize(compressed.data(), compressed.size());
   if (frame_size == ZSTD_CONTENTSIZE_ERROR || frame_size == ZSTD_CONTENTSIZE_UNKNOWN)
     frame.fail("compressed payload is not a valid zstd frame");
   if (frame_size != raw_size) frame.fail("payload size does not match the compressed frame");
   if (raw_size < kPayloadHeaderBytes || raw_size > (std::uint64_t{1} << 32))
     frame.fail("implausible payload size " + std::to_string(raw_size));
   std::vector<std::uint8_t> raw(raw_size);
-  const std::size_t got = ZSTD_decompress(raw.data(), raw.size(), compressed.data(), compressed.size());
+  const std::size_t got =
+      ZSTD_decompress(raw.data(), raw.size(), compressed.data(), compressed.size());
   if (ZSTD_isError(got))
     frame.fail(std::string("corrupt compressed payload: ") + ZSTD_getErrorName(got));
   if (got != raw_size) frame.fail("payload shorter than declared");
@@ -120,7 +130,8 @@ LayerDelta decodeDelta(std::span<const std::uint8_t> bytes, const std::string& s
   if (delta.generation < delta.since_generation) in.fail("generation precedes since-generation");
   const auto num_removed = in.get<std::uint32_t>("removed count");
   const auto num_blocks = in.get<std::uint32_t>("block count");
-  if (in.remaining() != std::uint64_t{num_removed} * 12 + std::uint64_t{num_blocks} * kBlockRecordBytes)
+  if (in.remaining() !=
+      std::uint64_t{num_removed} * 12 + std::uint64_t{num_blocks} * kBlockRecordBytes)
     in.fail("payload size does not match its block counts");
 
   std::unordered_set<BlockIndex, BlockIndexHash> seen;

@@ -2,10 +2,10 @@
 // Delta serialization of a TSDF layer (paper 000, Section IV-B: "we serialize only updated
 // voxels"): the blocks changed and removed since a generation, as zstd-compressed bytes.
 //
-// Format v1 (little-endian): "HOBD" | u16 version | u16 0 | u64 payload size | zstd frame
-// with content checksum. Payload: f32 voxel size | u16 block voxels | u16 0 |
-// u64 since generation | u64 generation | u32 removed | u32 blocks | removed: 3 x i32 |
-// blocks: 3 x i32 then kVoxelsPerBlock x (f32 distance, f32 weight).
+// Format v1 (little-endian): "HOBD" | u16 version | u16 0 | u64 payload size |
+// u32 crc32 of the zstd frame | zstd frame (with its content checksum). Payload: f32 voxel size |
+// u16 block voxels | u16 0 | u64 since generation | u64 generation | u32 removed | u32 blocks |
+// removed: 3 x i32 | blocks: 3 x i32 then kVoxelsPerBlock x (f32 distance, f32 weight).
 
 #include <cstdint>
 #include <span>
@@ -26,8 +26,7 @@ struct LayerDelta {
 
 [[nodiscard]] LayerDelta collectDelta(const TsdfLayer& layer, std::uint64_t since_generation);
 
-[[nodiscard]] std::vector<std::uint8_t> encodeDelta(const LayerDelta& delta,
-                                                    int zstd_level = 1);
+[[nodiscard]] std::vector<std::uint8_t> encodeDelta(const LayerDelta& delta, int zstd_level = 1);
 [[nodiscard]] std::vector<std::uint8_t> encodeDelta(const TsdfLayer& layer,
                                                     std::uint64_t since_generation,
                                                     int zstd_level = 1);

@@ -156,8 +156,7 @@ IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthIma
   const float voxel_size = layer.voxelSize();
   const double block_size = layer.blockSize();
   const float truncation = config_.truncation_m;
-  const float epsilon =
-      config_.dropoff_epsilon_m > 0.0f ? config_.dropoff_epsilon_m : voxel_size;
+  const float epsilon = config_.dropoff_epsilon_m > 0.0f ? config_.dropoff_epsilon_m : voxel_size;
 
   // Valid measurements only: finite and inside the range limits.
   std::vector<float> clean(depth.depth_m.size());

@@ -39,9 +39,9 @@ struct IntegratorConfig {
   // Pixels that see their surface at more than this angle from its normal are not
   // integrated (they sit on depth edges or graze the surface). <= 0: keep all.
   float max_incidence_rad = 1.3f;  // 75 degrees
-  float max_weight = 0.0f;  // cap of w(v); <= 0 means no cap (Eq. (1) as written)
-  int tile_px = 8;          // pixel tile used to find the blocks a frame touches
-  int num_threads = 0;      // 0: all cores (oneTBB), 1: single thread
+  float max_weight = 0.0f;         // cap of w(v); <= 0 means no cap (Eq. (1) as written)
+  int tile_px = 8;                 // pixel tile used to find the blocks a frame touches
+  int num_threads = 0;             // 0: all cores (oneTBB), 1: single thread
 
   [[nodiscard]] bool isValid(std::string* error) const;
 };

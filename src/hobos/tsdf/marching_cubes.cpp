@@ -1,5 +1,8 @@
 #include "hobos/tsdf/marching_cubes.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -11,9 +14,6 @@
 #include <map>
 #include <utility>
 #include <vector>
-
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 namespace hobos::tsdf {
 namespace {
@@ -179,9 +179,10 @@ CubeCase buildCubeCase(int case_index) {
     }
     for (int i = 1; i + 1 < length; ++i) {
       assert(out.num_triangles < kMaxCaseTriangles);
-      out.triangles[out.num_triangles++] = {static_cast<std::uint8_t>(loop[root]),
-                                            static_cast<std::uint8_t>(loop[(root + i) % length]),
-                                            static_cast<std::uint8_t>(loop[(root + i + 1) % length])};
+      out.triangles[out.num_triangles++] = {
+          static_cast<std::uint8_t>(loop[root]),
+          static_cast<std::uint8_t>(loop[(root + i) % length]),
+          static_cast<std::uint8_t>(loop[(root + i + 1) % length])};
     }
   }
   assert(visited == out.edge_mask);
@@ -392,8 +393,8 @@ void ChunkMesher::meshBlock(const BlockIndex& index, const Block& block) {
       const int r10 = r00 + 1;
       const int r01 = r00 + kCacheSide;
       const int r11 = r01 + 1;
-      const unsigned all_observed = observed_rows_[r00] & observed_rows_[r10] &
-                                    observed_rows_[r01] & observed_rows_[r11];
+      const unsigned all_observed =
+          observed_rows_[r00] & observed_rows_[r10] & observed_rows_[r01] & observed_rows_[r11];
       const unsigned n00 = negative_rows_[r00], n10 = negative_rows_[r10];
       const unsigned n01 = negative_rows_[r01], n11 = negative_rows_[r11];
       const unsigned any_negative = n00 | n10 | n01 | n11;
@@ -514,8 +515,10 @@ TriangleMesh mergeChunks(std::vector<ChunkMesh>& chunks, bool normals) {
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
     const std::vector<std::uint32_t>& map = remap[c];
     std::size_t out = triangle_offset[c];
-    for (const auto& tri : chunks[c].triangles) mesh.triangles[out++] = {map[tri[0]], map[tri[1]], map[tri[2]]};
-    if (normals) normaliseNormals(mesh.normals, vertex_edge, vertex_offset[c], vertex_offset[c + 1]);
+    for (const auto& tri : chunks[c].triangles)
+      mesh.triangles[out++] = {map[tri[0]], map[tri[1]], map[tri[2]]};
+    if (normals)
+      normaliseNormals(mesh.normals, vertex_edge, vertex_offset[c], vertex_offset[c + 1]);
   });
   return mesh;
 }
@@ -545,14 +548,17 @@ TriangleMesh meshBlocks(const TsdfLayer& layer, std::vector<BlockIndex> blocks,
   const int major = order.axes[0];
   std::sort(blocks.begin(), blocks.end(), order);
   blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  std::vector<const Block*> block_data(blocks.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i) block_data[i] = layer.findBlock(blocks[i]);
 
-  // Chunks of whole slabs, about blocks / (4 * threads) blocks each.
-  const int threads = config.num_threads == 0 ? tbb::this_task_arena::max_concurrency()
-                                              : config.num_threads;
+  // Chunks of whole slabs, about blocks / (2 * threads) blocks each: few chunks, as each costs
+  // fresh memory and a merge, but more than one per thread, for balance.
+  const int threads =
+      config.num_threads == 0 ? tbb::this_task_arena::max_concurrency() : config.num_threads;
   std::vector<std::size_t> chunk_begin = {0};
   if (threads > 1) {
     const std::size_t target =
-        std::max(kBlocksPerChunk, blocks.size() / (4 * static_cast<std::size_t>(threads)));
+        std::max(kBlocksPerChunk, blocks.size() / (2 * static_cast<std::size_t>(threads)));
     for (std::size_t i = 1; i < blocks.size(); ++i)
       if (i - chunk_begin.back() >= target && blocks[i][major] != blocks[i - 1][major])
         chunk_begin.push_back(i);
@@ -564,7 +570,7 @@ TriangleMesh meshBlocks(const TsdfLayer& layer, std::vector<BlockIndex> blocks,
   auto mesh_chunk = [&](std::size_t c) {
     const std::size_t begin = chunk_begin[c], end = chunk_begin[c + 1];
     ChunkMesher mesher(layer, config, order, blocks[begin][major], blocks[end - 1][major]);
-    for (std::size_t i = begin; i < end; ++i) mesher.meshBlock(blocks[i], *layer.findBlock(blocks[i]));
+    for (std::size_t i = begin; i < end; ++i) mesher.meshBlock(blocks[i], *block_data[i]);
     chunks[c] = mesher.finish();
   };
 

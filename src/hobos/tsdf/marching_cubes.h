@@ -7,7 +7,8 @@
 // blocks). A cube is skipped if any of its corners is unobserved (weight < min_weight). Each
 // vertex lies on a cube edge where the signed distance changes sign, at the linear
 // interpolation of the zero crossing, and is keyed by (global voxel index of the edge's lower
-// end, axis), so the mesh is indexed with no duplicate vertices, also across blocks.
+// end, axis), so the mesh is indexed with no duplicate vertices, also across blocks. A distance
+// of exactly 0 counts as positive.
 //
 // Orientation: triangles are counter-clockwise seen from the positive side (d > 0, free space),
 // so face normals point towards positive distance. Ambiguous cube faces are resolved by a rule
@@ -19,6 +20,9 @@
 // the vertex (so they point towards positive distance); a vertex whose triangles are all
 // degenerate gets the direction of its edge towards the positive end. When only some blocks
 // are meshed, vertices on the border of the meshed region see only the triangles meshed.
+//
+// With several threads the blocks are cut into slabs meshed in parallel and merged; the mesh
+// (vertex and triangle order included) is the same as with one thread.
 
 #include <string>
 #include <vector>
@@ -43,7 +47,8 @@ struct MeshingConfig {
 // Mesh of the cubes whose minimum corner voxel lies in one of `blocks` (for example the blocks
 // returned by layer.blocksChangedSince(g)). Blocks absent from the layer and repeated indices
 // are ignored. Corners in neighbouring blocks are read from the layer whether listed or not.
-[[nodiscard]] TriangleMesh extractMesh(const TsdfLayer& layer, const std::vector<BlockIndex>& blocks,
+[[nodiscard]] TriangleMesh extractMesh(const TsdfLayer& layer,
+                                       const std::vector<BlockIndex>& blocks,
                                        const MeshingConfig& config = {});
 
 }  // namespace hobos::tsdf

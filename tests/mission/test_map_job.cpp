@@ -1,0 +1,75 @@
+// The `hobos map` job end to end: the demo room written as a 7-Scenes dataset, read back,
+// mapped, and the outputs checked against the analytic ground truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "hobos/io/map_file.h"
+#include "hobos/io/ply_writer.h"
+#include "hobos/io/seven_scenes_writer.h"
+#include "hobos/mission/map_job.h"
+#include "hobos/sim/demo_world.h"
+
+namespace hobos::mission {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(MapJob, DemoRoomMappedOnTheTruthAndWrittenOut) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("hobos_map_job_" + std::to_string(std::random_device{}()));
+  const fs::path dataset = dir / "dataset";
+  fs::create_directories(dataset);
+  const sim::AnalyticScene scene = sim::demoRoom();
+  const PinholeIntrinsics K = sim::demoCamera();
+  const auto poses = sim::demoTrajectory(24);
+  io::writeSevenScenesIntrinsics(dataset, K);
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    io::writeSevenScenesFrame(dataset, i, scene.renderDepth(K, poses[i]), poses[i]);
+
+  MapJobConfig config;
+  config.map.integrator.truncation_m = 0.2f;
+  const auto sequence = io::openRgbdDataset(dataset);
+  ASSERT_EQ(sequence->size(), poses.size());
+  manifold::ManifoldMap map(0, config.map);
+  std::size_t progress_calls = 0;
+  MapJobResult result =
+      integrateSequence(*sequence, config, map, [&](std::size_t done, std::size_t total) {
+        EXPECT_EQ(done, ++progress_calls);
+        EXPECT_EQ(total, poses.size());
+      });
+  EXPECT_EQ(result.frames, poses.size());
+  EXPECT_GE(result.patches, 2u);  // the loop is longer than 3 m
+  EXPECT_EQ(result.patches, map.privateMap().size());
+  for (const auto& [key, patch] : map.privateMap().patches()) EXPECT_FALSE(patch->active);
+
+  writeMapOutputs(dir / "out", map, config, result);
+  const TriangleMesh mesh = io::readPly(dir / "out" / "map.ply");
+  ASSERT_EQ(mesh.triangles.size(), result.mesh_triangles);
+  ASSERT_GT(mesh.vertices.size(), 10000u);
+  std::vector<double> errors_m;
+  for (const Vec3f& v : mesh.vertices)
+    errors_m.push_back(std::abs(scene.signedDistance(v.cast<double>())));
+  std::sort(errors_m.begin(), errors_m.end());
+  // Depth is stored in whole millimetres; the voxels are 5 cm.
+  EXPECT_LT(errors_m[errors_m.size() / 2], 0.005);
+  EXPECT_LT(errors_m[errors_m.size() * 99 / 100], 0.025);
+
+  std::ifstream stats_file(dir / "out" / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  EXPECT_EQ(stats["frames"], result.frames);
+  EXPECT_EQ(stats["patches"], result.patches);
+  EXPECT_EQ(stats["observed_voxels"], result.observed_voxels);
+  EXPECT_EQ(stats["bytes"]["map_file"], fs::file_size(dir / "out" / "map.hmap"));
+  EXPECT_EQ(io::loadMap(dir / "out" / "map.hmap").privateMap().size(), result.patches);
+  std::size_t patch_files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir / "out" / "patches"))
+    ++patch_files;
+  EXPECT_EQ(patch_files, result.patches);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hobos::mission
