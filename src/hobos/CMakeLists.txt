@@ -6,6 +6,7 @@ target_link_libraries(hobos_core INTERFACE Eigen3::Eigen)
 
 hobos_add_layer(tsdf DEPS hobos::core TBB::tbb PRIVATE PkgConfig::ZSTD)
 hobos_add_layer(manifold DEPS hobos::tsdf)
-hobos_add_layer(sim DEPS hobos::core)
-hobos_add_layer(io DEPS hobos::manifold ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
+hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+                PRIVATE assimp::assimp yaml-cpp)
 hobos_add_layer(mission DEPS hobos::io hobos::sim)
