@@ -77,6 +77,7 @@ struct MapOptions {
   bool carve = false;
   std::string weight = "quadratic";
   std::string distance = "projective";
+  double max_incidence_deg = -1.0;  // -1: none, or 75 with --distance plane
   int demo_frames = 120;
 };
 
@@ -134,6 +135,10 @@ void addMapCommand(CLI::App& app, MapOptions& o) {
                   "surface's tangent plane)")
       ->check(CLI::IsMember({"projective", "plane"}))
       ->capture_default_str();
+  map->add_option("--max-incidence", o.max_incidence_deg,
+                  "Skip pixels that see their surface at more than this angle from its normal, "
+                  "degrees (0: keep all; default: 0, or 75 with --distance plane)")
+      ->check(CLI::Range(0.0, 89.0));
   map->add_option("--demo-frames", o.demo_frames, "Frames of the built-in demo sequence")
       ->check(CLI::Range(2, 100000))
       ->capture_default_str();
@@ -151,6 +156,9 @@ int runMap(const MapOptions& o) {
       o.weight == "constant" ? tsdf::WeightMode::kConstant : tsdf::WeightMode::kQuadraticDecay;
   config.map.integrator.distance_mode =
       o.distance == "plane" ? tsdf::DistanceMode::kPointToPlane : tsdf::DistanceMode::kProjective;
+  const double incidence_deg =
+      o.max_incidence_deg >= 0.0 ? o.max_incidence_deg : (o.distance == "plane" ? 75.0 : 0.0);
+  config.map.integrator.max_incidence_rad = float(incidence_deg * M_PI / 180.0);
   config.map.lifetime.max_translation_m = o.patch_distance_m;
   config.map.lifetime.max_rotation_rad = o.patch_angle_deg * M_PI / 180.0;
   config.map.lifetime.max_frames = o.patch_frames;

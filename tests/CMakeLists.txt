@@ -12,3 +12,8 @@ foreach(layer core tsdf manifold io sim mission)
     gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The sensor tests count SIFT keypoints in simulated colour images.
+if(TARGET test_sim)
+  target_link_libraries(test_sim PRIVATE opencv_features2d)
+endif()

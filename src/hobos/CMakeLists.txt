@@ -8,5 +8,5 @@ hobos_add_layer(tsdf DEPS hobos::core TBB::tbb PRIVATE PkgConfig::ZSTD)
 hobos_add_layer(manifold DEPS hobos::tsdf)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
-                PRIVATE assimp::assimp yaml-cpp)
+                PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)
 hobos_add_layer(mission DEPS hobos::io hobos::sim)

@@ -86,12 +86,13 @@ TEST_F(PrivateManager, PatchFrameFollowsEquationTwo) {
     ASSERT_FALSE(mesh.empty());
     for (const Vec3f& v : mesh.vertices) {
       errors_m.push_back(std::abs(scene.signedDistance(v.cast<double>())));
-      EXPECT_LT(errors_m.back(), 0.025);  // half a voxel, reached only at the box's edges
+      EXPECT_LE(errors_m.back(), 0.05);  // a voxel, reached only at the box's edges
     }
   }
   ASSERT_GT(errors_m.size(), 1000u);
   std::sort(errors_m.begin(), errors_m.end());
   EXPECT_LT(errors_m[errors_m.size() / 2], 0.005);
+  EXPECT_LT(errors_m[errors_m.size() * 95 / 100], 0.02);
   // On the wall y = 2 in front of the first pose, the map's distance is ~0 and ~0.1 m in front.
   const auto on_wall = map.sample(Vec3d(0.5, 2.0, 1.5));
   const auto in_front = map.sample(Vec3d(0.5, 1.9, 1.5));

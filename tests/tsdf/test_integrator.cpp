@@ -148,7 +148,8 @@ TEST(Integrator, RejectsPixelsSeenAtGrazingIncidence) {
     const Vec3d normal(std::sin(tilt), 0.0, -std::cos(tilt));
     sim::AnalyticScene scene;
     scene.add(sim::Plane{normal, normal.dot(Vec3d(0, 0, 2))});
-    IntegratorConfig config;  // rejects beyond 75 degrees by default
+    IntegratorConfig config;
+    config.max_incidence_rad = 75.0 * M_PI / 180.0;
     TsdfLayer layer(0.05f);
     TsdfIntegrator(config).integrateDepth(layer, scene.renderDepth(K, Transform::Identity()), K,
                                           Transform::Identity());
@@ -234,6 +235,7 @@ SphereErrors reconstructSphere(DistanceMode mode) {
   IntegratorConfig config;
   config.truncation_m = 4 * voxel;
   config.distance_mode = mode;
+  config.max_incidence_rad = 75.0 * M_PI / 180.0;
   TsdfLayer layer(voxel);
   for (const Transform& T : test::viewsAround(40, 1.6))
     TsdfIntegrator(config).integrateDepth(layer, scene.renderDepth(K, T), K, T);
@@ -303,6 +305,10 @@ TEST(IntegratorConfig, ValidatorNamesTheProblem) {
   config.truncation_m = -1.0f;
   EXPECT_FALSE(config.isValid(&error));
   EXPECT_NE(error.find("truncation"), std::string::npos);
+  config = IntegratorConfig{};
+  config.distance_mode = DistanceMode::kPointToPlane;
+  EXPECT_FALSE(config.isValid(&error));
+  EXPECT_NE(error.find("incidence"), std::string::npos);
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
+#include <cassert>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -13,6 +16,7 @@ struct RayCaster::Impl {
   RTCScene scene = nullptr;
   std::vector<Vec3f> vertices;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::uint32_t> surface_ids;  // one per triangle
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -23,6 +27,8 @@ struct RayCaster::Impl {
 RayCaster::RayCaster(const WorldMesh& mesh) : impl_(std::make_unique<Impl>()) {
   impl_->vertices = mesh.vertices;
   impl_->triangles = mesh.triangles;
+  impl_->surface_ids = mesh.surface_ids;
+  impl_->surface_ids.resize(impl_->triangles.size(), 0);
   // Embree reads vertex buffers 16 bytes at a time: pad so the last vertex is safe.
   impl_->vertices.reserve(impl_->vertices.size() + 1);
   impl_->device = rtcNewDevice("threads=1");
@@ -49,8 +55,8 @@ RayCaster::~RayCaster() = default;
 RayCaster::RayCaster(RayCaster&&) noexcept = default;
 RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
 
-std::optional<RayHit> RayCaster::castRay(const Vec3d& origin, const Vec3d& direction,
-                                         double max_m, double min_m) const {
+std::optional<RayHit> RayCaster::castRay(const Vec3d& origin, const Vec3d& direction, double max_m,
+                                         double min_m) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit query{};
@@ -109,6 +115,55 @@ int RayCaster::countCrossings(const Vec3d& a, const Vec3d& b, int max_count) con
     start = hit->distance_m + 1e-4;  // step past the surface just crossed
   }
   return count;
+}
+
+std::uint32_t RayCaster::surfaceOf(std::uint32_t triangle) const {
+  assert(triangle < impl_->surface_ids.size());
+  return impl_->surface_ids[triangle];
+}
+
+void RayCaster::castRays(std::span<const BatchRay> rays, std::span<BatchHit> hits) const {
+  assert(rays.size() == hits.size());
+  constexpr std::size_t kPacket = 16;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet{};  // lanes past the end of a short packet stay defined
+  alignas(64) int valid[kPacket];
+  for (std::size_t i = 0; i < kPacket; ++i) packet.ray.mask[i] = 0xFFFFFFFFu;  // Embree keeps it
+  for (std::size_t first = 0; first < rays.size(); first += kPacket) {
+    const std::size_t count = std::min(kPacket, rays.size() - first);
+    for (std::size_t i = 0; i < count; ++i) {
+      const BatchRay& ray = rays[first + i];
+      packet.ray.org_x[i] = ray.origin_world.x();
+      packet.ray.org_y[i] = ray.origin_world.y();
+      packet.ray.org_z[i] = ray.origin_world.z();
+      packet.ray.dir_x[i] = ray.direction_world.x();
+      packet.ray.dir_y[i] = ray.direction_world.y();
+      packet.ray.dir_z[i] = ray.direction_world.z();
+      packet.ray.tnear[i] = ray.min_m;
+      packet.ray.tfar[i] = std::min(ray.max_m, std::numeric_limits<float>::max());
+    }
+    for (std::size_t i = 0; i < kPacket; ++i) {
+      valid[i] = i < count ? -1 : 0;  // lanes past the end are masked out
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &context, &packet);
+    for (std::size_t i = 0; i < count; ++i) {
+      BatchHit& hit = hits[first + i];
+      if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+        hit = BatchHit{};
+        continue;
+      }
+      hit.distance_m = packet.ray.tfar[i];
+      hit.triangle = packet.hit.primID[i];
+      hit.surface_id = impl_->surface_ids[hit.triangle];
+      Vec3f normal(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]);
+      normal.normalize();
+      const BatchRay& ray = rays[first + i];
+      hit.normal_world = normal.dot(ray.direction_world) > 0.0f ? -normal : normal;
+    }
+  }
 }
 
 }  // namespace hobos::sim

@@ -20,36 +20,20 @@ struct FrameView {
   float fx, fy, cx, cy;
   int width, height;
   const float* depth_m;  // cleaned: 0 where there is no valid measurement
-  const float* scale;    // per pixel: depth difference -> signed distance
+  const float* scale;    // per pixel: depth difference -> signed distance (0: rejected)
 };
 
-// Block keys packed into 64 bits so that a frame's candidates can be sorted and deduplicated.
-constexpr int kKeyBits = 21;
-constexpr std::int64_t kKeyOffset = std::int64_t{1} << (kKeyBits - 1);
-constexpr std::uint64_t kKeyMask = (std::uint64_t{1} << kKeyBits) - 1;
+// Depth statistics of one pixel tile: the slab of the tile's frustum between
+// z_min - band and z_max + band holds every voxel the tile can update.
+struct Tile {
+  float z_min = std::numeric_limits<float>::infinity();
+  float z_max = 0.0f;  // 0: no valid pixel
+  float band = 0.0f;   // d_max / (smallest distance scale in the tile)
+};
 
-std::uint64_t packBlockIndex(const BlockIndex& b) {
-  return (std::uint64_t(b.x() + kKeyOffset) << (2 * kKeyBits)) |
-         (std::uint64_t(b.y() + kKeyOffset) << kKeyBits) | std::uint64_t(b.z() + kKeyOffset);
-}
-
-BlockIndex unpackBlockIndex(std::uint64_t key) {
-  return {int(std::int64_t((key >> (2 * kKeyBits)) & kKeyMask) - kKeyOffset),
-          int(std::int64_t((key >> kKeyBits) & kKeyMask) - kKeyOffset),
-          int(std::int64_t(key & kKeyMask) - kKeyOffset)};
-}
-
-// Appends the blocks of the box spanned by the given layer-frame points.
-void appendBlocksOfBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double block_size_m,
-                       std::vector<std::uint64_t>& keys) {
-  const Eigen::Vector3i b0 = (lo / block_size_m).array().floor().cast<int>();
-  const Eigen::Vector3i b1 = (hi / block_size_m).array().floor().cast<int>();
-  for (int z = b0.z(); z <= b1.z(); ++z)
-    for (int y = b0.y(); y <= b1.y(); ++y)
-      for (int x = b0.x(); x <= b1.x(); ++x) keys.push_back(packBlockIndex({x, y, z}));
-}
-
-// Updates one block by Eq. (1); returns the number of voxels updated.
+// Updates one block by Eq. (1); returns the number of voxels updated. kScaled: the
+// depth difference is multiplied by the pixel's scale (point-to-plane, incidence test).
+template <bool kScaled>
 int integrateBlock(const FrameView& frame, const IntegratorConfig& config, float voxel_size_m,
                    float epsilon_m, const BlockIndex& index, Block& block) {
   const Eigen::Vector3f origin_layer =
@@ -59,6 +43,7 @@ int integrateBlock(const FrameView& frame, const IntegratorConfig& config, float
   const Eigen::Vector3f dy = frame.R_sensor_layer.col(1) * voxel_size_m;
   const Eigen::Vector3f dz = frame.R_sensor_layer.col(2) * voxel_size_m;
   const float truncation = config.truncation_m;
+  const bool carve = config.carve_free_space;
   int updated = 0;
   for (int z = 0; z < kBlockVoxels; ++z) {
     for (int y = 0; y < kBlockVoxels; ++y) {
@@ -73,13 +58,19 @@ int integrateBlock(const FrameView& frame, const IntegratorConfig& config, float
         const int u = int(u_px + 0.5f);
         const int v = int(v_px + 0.5f);
         if (u >= frame.width || v >= frame.height) continue;
-        const float depth = frame.depth_m[v * frame.width + u];
+        const int pixel = v * frame.width + u;
+        const float depth = frame.depth_m[pixel];
         if (depth <= 0.0f) continue;
         // Signed distance, positive in front of the surface.
-        float d = (depth - p.z()) * frame.scale[v * frame.width + u];
+        float d = depth - p.z();
+        if constexpr (kScaled) {
+          const float s = frame.scale[pixel];
+          if (s <= 0.0f) continue;
+          d *= s;
+        }
         if (d < -truncation) continue;
         if (d > truncation) {
-          if (!config.carve_free_space) continue;  // paper: |d| > d_max is not integrated
+          if (!carve) continue;  // paper: |d| > d_max is not integrated
           d = truncation;
         }
         const float w = measurementWeight(config.weight_mode, truncation, epsilon_m, depth, d);
@@ -92,43 +83,83 @@ int integrateBlock(const FrameView& frame, const IntegratorConfig& config, float
   return updated;
 }
 
-// Per pixel, the factor s = |n . r| that turns the depth difference along the optical axis
-// into the distance to the surface's tangent plane (n: unit normal from central
-// differences of the back-projected neighbours, r = ((u-cx)/fx, (v-cy)/fy, 1)); exact for
-// planes. Pixels seen at more than max_incidence_rad from their normal are cleared. Where
-// no normal can be estimated, s = 1.
-std::vector<float> distanceScale(std::vector<float>& depth_m, int width, int height,
-                                 const PinholeIntrinsics& K, const IntegratorConfig& config) {
-  std::vector<float> scale(depth_m.size(), 1.0f);
-  const bool to_plane = config.distance_mode == DistanceMode::kPointToPlane;
-  const float cos_min = config.max_incidence_rad > 0.0f ? std::cos(config.max_incidence_rad) : 0.0f;
-  const std::vector<float> source = depth_m;
-  auto ray = [&](int u, int v) {
-    return Eigen::Vector3f(float((u - K.cx_px) / K.fx_px), float((v - K.cy_px) / K.fy_px), 1.0f);
-  };
-  for (int v = 1; v + 1 < height; ++v)
-    for (int u = 1; u + 1 < width; ++u) {
-      const std::size_t i = std::size_t(v) * width + u;
-      if (source[i] <= 0.0f) continue;
-      const float left = source[i - 1], right = source[i + 1];
-      const float up = source[i - width], down = source[i + width];
-      if (left <= 0.0f || right <= 0.0f || up <= 0.0f || down <= 0.0f) continue;
-      const Eigen::Vector3f normal = (ray(u + 1, v) * right - ray(u - 1, v) * left)
-                                         .cross(ray(u, v + 1) * down - ray(u, v - 1) * up);
-      const float length = normal.norm();
-      if (!(length > 0.0f)) continue;
-      const Eigen::Vector3f r = ray(u, v);
-      const float s = std::abs(normal.dot(r)) / length;
-      if (s < cos_min * r.norm()) {
-        depth_m[i] = 0.0f;  // grazing incidence
-        continue;
-      }
-      if (to_plane) scale[i] = s;
+// Per pixel of one row, the factor s = |n . r| that turns the depth difference along the
+// optical axis into the distance to the surface's tangent plane (n: unit normal from
+// central differences of the back-projected neighbours, r = (rx, ry, 1)); exact for planes.
+// s = 0 marks a pixel seen at more than the incidence limit from its normal; where no
+// normal can be estimated, s = 1.
+void distanceScaleRow(const float* depth, int width, int v, const float* rx, const float* ry,
+                      bool to_plane, float cos2_min, float* scale) {
+  const float* up = depth - width;
+  const float* down = depth + width;
+  scale[0] = scale[width - 1] = 1.0f;
+  for (int u = 1; u + 1 < width; ++u) {
+    const float zl = depth[u - 1], zr = depth[u + 1], zu = up[u], zd = down[u];
+    scale[u] = 1.0f;
+    if (depth[u] <= 0.0f || zl <= 0.0f || zr <= 0.0f || zu <= 0.0f || zd <= 0.0f) continue;
+    const Eigen::Vector3f du(rx[u + 1] * zr - rx[u - 1] * zl, ry[v] * (zr - zl), zr - zl);
+    const Eigen::Vector3f dv(rx[u] * (zd - zu), ry[v + 1] * zd - ry[v - 1] * zu, zd - zu);
+    const Eigen::Vector3f n = du.cross(dv);
+    const float n2 = n.squaredNorm();
+    if (!(n2 > 0.0f)) continue;
+    const float dot = n.x() * rx[u] + n.y() * ry[v] + n.z();
+    const float r2 = rx[u] * rx[u] + ry[v] * ry[v] + 1.0f;
+    if (dot * dot < cos2_min * n2 * r2) {
+      scale[u] = 0.0f;  // grazing incidence
+    } else if (to_plane) {
+      scale[u] = std::abs(dot) / std::sqrt(n2);
     }
-  return scale;
+  }
 }
 
+// Block keys as bits of a dense box in block coordinates: deduplicates a frame's candidate
+// blocks and lists them in a fixed order, far faster than sorting the duplicates.
+class BlockSet {
+ public:
+  BlockSet(const BlockIndex& lo, const BlockIndex& hi)
+      : lo_(lo), size_(hi - lo + BlockIndex::Ones()), bits_(std::size_t(size_.prod()), 0) {}
+  void insertBox(const BlockIndex& a, const BlockIndex& b) {
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y) {
+        std::uint8_t* row = &bits_[offset({a.x(), y, z})];
+        std::fill(row, row + (b.x() - a.x() + 1), std::uint8_t{1});
+      }
+  }
+  void insert(const BlockIndex& b) {
+    if ((b.array() >= lo_.array()).all() && (b.array() < (lo_ + size_).array()).all())
+      bits_[offset(b)] = 1;
+    else
+      extra_.push_back(b);
+  }
+  [[nodiscard]] std::vector<BlockIndex> list() const {
+    std::vector<BlockIndex> out;
+    for (int z = 0; z < size_.z(); ++z)
+      for (int y = 0; y < size_.y(); ++y)
+        for (int x = 0; x < size_.x(); ++x)
+          if (bits_[offset(lo_ + BlockIndex(x, y, z))]) out.push_back(lo_ + BlockIndex(x, y, z));
+    out.insert(out.end(), extra_.begin(), extra_.end());
+    return out;
+  }
+
+ private:
+  [[nodiscard]] std::size_t offset(const BlockIndex& b) const {
+    const BlockIndex r = b - lo_;
+    return (std::size_t(r.z()) * size_.y() + r.y()) * size_.x() + r.x();
+  }
+  BlockIndex lo_, size_;
+  std::vector<std::uint8_t> bits_;
+  std::vector<BlockIndex> extra_;  // outside the box (carving); never duplicated
+};
+
 }  // namespace
+
+// The arena that runs the parallel loops, made once per integrator.
+struct TsdfIntegrator::Threads {
+  explicit Threads(int n) {
+    if (n > 0) arena.initialize(n);  // else as many threads as cores
+  }
+  tbb::task_arena arena;
+};
 
 bool IntegratorConfig::isValid(std::string* error) const {
   auto fail = [&](const char* message) {
@@ -141,13 +172,22 @@ bool IntegratorConfig::isValid(std::string* error) const {
   if (tile_px < 1) return fail("tile_px must be at least 1");
   if (num_threads < 0) return fail("num_threads must be 0 (all cores) or positive");
   if (dropoff_epsilon_m >= truncation_m) return fail("drop-off epsilon must be below truncation");
+  if (!(max_incidence_rad < 1.5707963f))
+    return fail("the incidence limit must be under 90 degrees");
+  if (distance_mode == DistanceMode::kPointToPlane && !(max_incidence_rad > 0.0f))
+    return fail("point-to-plane distances need an incidence limit (max_incidence_rad > 0)");
   return true;
 }
 
-TsdfIntegrator::TsdfIntegrator(IntegratorConfig config) : config_(config) {}
+TsdfIntegrator::TsdfIntegrator(IntegratorConfig config) : config_(config) {
+  if (config_.num_threads != 1) threads_ = std::make_shared<Threads>(config_.num_threads);
+}
+TsdfIntegrator::~TsdfIntegrator() = default;
+TsdfIntegrator::TsdfIntegrator(const TsdfIntegrator&) = default;
+TsdfIntegrator& TsdfIntegrator::operator=(const TsdfIntegrator&) = default;
 
 IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthImage& depth,
-                                                const PinholeIntrinsics& intrinsics,
+                                                const PinholeIntrinsics& K,
                                                 const Transform& T_layer_sensor) const {
   IntegrationStats stats;
   const int width = depth.width_px;
@@ -157,73 +197,123 @@ IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthIma
   const double block_size = layer.blockSize();
   const float truncation = config_.truncation_m;
   const float epsilon = config_.dropoff_epsilon_m > 0.0f ? config_.dropoff_epsilon_m : voxel_size;
+  const bool scaled =
+      config_.distance_mode == DistanceMode::kPointToPlane || config_.max_incidence_rad > 0.0f;
+
+  // Runs body(begin, end) over [0, n), on this integrator's threads unless single-threaded.
+  auto forRange = [&](std::size_t n, std::size_t grain, auto&& body) {
+    if (!threads_ || n <= grain) return body(std::size_t{0}, n);
+    threads_->arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, n, grain),
+          [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+    });
+  };
 
   // Valid measurements only: finite and inside the range limits.
   std::vector<float> clean(depth.depth_m.size());
-  for (std::size_t i = 0; i < clean.size(); ++i) {
-    const float z = depth.depth_m[i];
-    clean[i] = (z >= config_.min_range_m && z <= config_.max_range_m) ? z : 0.0f;
+  const float min_range = config_.min_range_m, max_range = config_.max_range_m;
+  forRange(clean.size(), 1 << 15, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const float z = depth.depth_m[i];
+      clean[i] = (z >= min_range && z <= max_range) ? z : 0.0f;
+    }
+  });
+
+  // Rays of the pixel columns and rows: r = (rx[u], ry[v], 1).
+  std::vector<float> rx(width), ry(height);
+  for (int u = 0; u < width; ++u) rx[u] = float((u - K.cx_px) / K.fx_px);
+  for (int v = 0; v < height; ++v) ry[v] = float((v - K.cy_px) / K.fy_px);
+  std::vector<float> scale;
+  if (scaled) {
+    scale.assign(clean.size(), 1.0f);
+    const float cos_min =
+        config_.max_incidence_rad > 0.0f ? std::cos(config_.max_incidence_rad) : 0.0f;
+    const bool to_plane = config_.distance_mode == DistanceMode::kPointToPlane;
+    forRange(std::size_t(std::max(height - 2, 0)), 16, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t row = begin; row < end; ++row) {
+        const int v = int(row) + 1;
+        distanceScaleRow(&clean[std::size_t(v) * width], width, v, rx.data(), ry.data(), to_plane,
+                         cos_min * cos_min, &scale[std::size_t(v) * width]);
+      }
+    });
+    for (std::size_t i = 0; i < clean.size(); ++i)
+      if (scale[i] <= 0.0f) clean[i] = 0.0f;  // rejected: no measurement from here on
   }
 
-  const std::vector<float> scale = distanceScale(clean, width, height, intrinsics, config_);
-
-  const Transform T_sensor_layer = T_layer_sensor.inverse();
-  FrameView frame{T_sensor_layer.linear().cast<float>(),
-                  T_sensor_layer.translation().cast<float>(),
-                  float(intrinsics.fx_px),
-                  float(intrinsics.fy_px),
-                  float(intrinsics.cx_px),
-                  float(intrinsics.cy_px),
-                  width,
-                  height,
-                  clean.data(),
-                  scale.data()};
-
-  // Candidate blocks: for each pixel tile, the slab of its frustum between the nearest
-  // depth - d_max and the farthest depth + d_max holds every voxel the tile can update.
-  std::vector<std::uint64_t> keys;
+  // Tiles of pixels and the slab of space each can update: |d| <= d_max holds where
+  // |depth - z| <= d_max / s.
   const int tile = config_.tile_px;
-  for (int v0 = 0; v0 < height; v0 += tile) {
-    const int v1 = std::min(v0 + tile, height) - 1;
-    for (int u0 = 0; u0 < width; u0 += tile) {
-      const int u1 = std::min(u0 + tile, width) - 1;
-      float z_min = std::numeric_limits<float>::infinity(), z_max = 0.0f, s_min = 1.0f;
-      for (int v = v0; v <= v1; ++v)
-        for (int u = u0; u <= u1; ++u) {
-          const std::size_t i = std::size_t(v) * width + u;
-          if (clean[i] > 0.0f) {
-            z_min = std::min(z_min, clean[i]);
-            z_max = std::max(z_max, clean[i]);
-            s_min = std::min(s_min, scale[i]);
+  const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
+  std::vector<Tile> tiles(std::size_t(tiles_x) * tiles_y);
+  forRange(std::size_t(tiles_y), 4, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t ty = begin; ty < end; ++ty)
+      for (int tx = 0; tx < tiles_x; ++tx) {
+        Tile& t = tiles[ty * tiles_x + tx];
+        float z_lo = std::numeric_limits<float>::infinity(), z_hi = 0.0f, s_min = 1.0f;
+        const int v_end = std::min(int(ty + 1) * tile, height);
+        const int u_begin = tx * tile, u_end = std::min((tx + 1) * tile, width);
+        for (int v = int(ty) * tile; v < v_end; ++v) {
+          const float* row = &clean[std::size_t(v) * width];
+          for (int u = u_begin; u < u_end; ++u) {  // branch-free, so that it vectorizes
+            z_lo = std::min(z_lo, row[u] > 0.0f ? row[u] : std::numeric_limits<float>::infinity());
+            z_hi = std::max(z_hi, row[u]);
+          }
+          if (scaled) {
+            const float* s = &scale[std::size_t(v) * width];
+            for (int u = u_begin; u < u_end; ++u)
+              s_min = std::min(s_min, row[u] > 0.0f ? s[u] : 1.0f);
           }
         }
-      if (z_max <= 0.0f) continue;
-      // |d| <= d_max  <=>  |depth - z| <= d_max / s.
-      const double band = truncation / std::max(s_min, 1e-3f);
-      const double z_near = std::max(double(z_min) - band, double(kMinVoxelDepthM));
-      const double z_far = double(z_max) + band;
+        t.z_min = z_lo;
+        t.z_max = z_hi;
+        t.band = truncation / std::max(s_min, 1e-3f);
+      }
+  });
+
+  // Candidate blocks: the block box of each tile's slab (the slab is convex, so the box of
+  // its eight corners holds it), deduplicated.
+  const Eigen::Matrix3d R = T_layer_sensor.linear();
+  const Eigen::Vector3d t_ls = T_layer_sensor.translation();
+  std::vector<std::pair<BlockIndex, BlockIndex>> boxes;
+  BlockIndex all_lo = BlockIndex::Constant(std::numeric_limits<int>::max());
+  BlockIndex all_hi = BlockIndex::Constant(std::numeric_limits<int>::min());
+  for (int ty = 0; ty < tiles_y; ++ty)
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const Tile& t = tiles[std::size_t(ty) * tiles_x + tx];
+      if (t.z_max <= 0.0f) continue;
+      const double z_near = std::max(double(t.z_min) - t.band, double(kMinVoxelDepthM));
+      const double z_far = double(t.z_max) + t.band;
+      const double u_edge[2] = {tx * tile - 0.5, std::min((tx + 1) * tile, width) - 0.5};
+      const double v_edge[2] = {ty * tile - 0.5, std::min((ty + 1) * tile, height) - 0.5};
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
       Eigen::Vector3d hi = -lo;
       for (int corner = 0; corner < 8; ++corner) {
-        const double u_edge = (corner & 1) ? u1 + 0.5 : u0 - 0.5;
-        const double v_edge = (corner & 2) ? v1 + 0.5 : v0 - 0.5;
         const double z = (corner & 4) ? z_far : z_near;
-        const Eigen::Vector3d p_sensor((u_edge - intrinsics.cx_px) / intrinsics.fx_px * z,
-                                       (v_edge - intrinsics.cy_px) / intrinsics.fy_px * z, z);
-        const Eigen::Vector3d p_layer = T_layer_sensor * p_sensor;
+        const Eigen::Vector3d p_sensor((u_edge[corner & 1] - K.cx_px) / K.fx_px * z,
+                                       (v_edge[(corner >> 1) & 1] - K.cy_px) / K.fy_px * z, z);
+        const Eigen::Vector3d p_layer = R * p_sensor + t_ls;
         lo = lo.cwiseMin(p_layer);
         hi = hi.cwiseMax(p_layer);
       }
-      appendBlocksOfBox(lo, hi, block_size, keys);
+      const BlockIndex b0 = (lo / block_size).array().floor().cast<int>();
+      const BlockIndex b1 = (hi / block_size).array().floor().cast<int>();
+      boxes.emplace_back(b0, b1);
+      all_lo = all_lo.cwiseMin(b0);
+      all_hi = all_hi.cwiseMax(b1);
     }
-  }
+  if (boxes.empty() && !config_.carve_free_space) return stats;
+  if (boxes.empty()) all_lo = all_hi = BlockIndex::Zero();
+  BlockSet block_set(all_lo, all_hi);
+  for (const auto& [b0, b1] : boxes) block_set.insertBox(b0, b1);
 
+  const Transform T_sensor_layer = T_layer_sensor.inverse();
   // With carving, existing blocks anywhere in the frustum may be cleared as well.
   if (config_.carve_free_space) {
-    const double a_left = (-0.5 - intrinsics.cx_px) / intrinsics.fx_px;
-    const double a_right = (width - 0.5 - intrinsics.cx_px) / intrinsics.fx_px;
-    const double b_top = (-0.5 - intrinsics.cy_px) / intrinsics.fy_px;
-    const double b_bottom = (height - 0.5 - intrinsics.cy_px) / intrinsics.fy_px;
+    const double a_left = (-0.5 - K.cx_px) / K.fx_px;
+    const double a_right = (width - 0.5 - K.cx_px) / K.fx_px;
+    const double b_top = (-0.5 - K.cy_px) / K.fy_px;
+    const double b_bottom = (height - 0.5 - K.cy_px) / K.fy_px;
     const double z_far = double(config_.max_range_m) + truncation;
     for (const auto& [index, block] : layer.blocks()) {
       int outside[6] = {0, 0, 0, 0, 0, 0};
@@ -238,25 +328,59 @@ IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthIma
         outside[5] += p.y() > b_bottom * p.z();
       }
       if (std::none_of(std::begin(outside), std::end(outside), [](int n) { return n == 8; }))
-        keys.push_back(packBlockIndex(index));
+        block_set.insert(index);
     }
   }
+  const std::vector<BlockIndex> candidates = block_set.list();
+  stats.candidate_blocks = candidates.size();
 
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  stats.candidate_blocks = keys.size();
+  FrameView frame{T_sensor_layer.linear().cast<float>(),
+                  T_sensor_layer.translation().cast<float>(),
+                  float(K.fx_px),
+                  float(K.fy_px),
+                  float(K.cx_px),
+                  float(K.cy_px),
+                  width,
+                  height,
+                  clean.data(),
+                  scaled ? scale.data() : nullptr};
+
+  // A block whose depth range misses every slab of the tiles it projects onto gets nothing
+  // (not used with carving, where blocks in front of the band are updated too).
+  auto missesTheBand = [&](const BlockIndex& index) {
+    if (config_.carve_free_space) return false;
+    float z_lo = std::numeric_limits<float>::infinity(), z_hi = -z_lo;
+    float u_lo = z_lo, u_hi = -z_lo, v_lo = z_lo, v_hi = -z_lo;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3f p =
+          frame.R_sensor_layer *
+              (index + BlockIndex(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1)).cast<float>() *
+              float(block_size) +
+          frame.t_sensor_layer;
+      if (p.z() < kMinVoxelDepthM) return false;  // straddles the camera plane: no test
+      z_lo = std::min(z_lo, p.z());
+      z_hi = std::max(z_hi, p.z());
+      const float u = frame.fx * p.x() / p.z() + frame.cx, v = frame.fy * p.y() / p.z() + frame.cy;
+      u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
+      v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+    }
+    if (u_hi < -0.5f || v_hi < -0.5f || u_lo > width - 0.5f || v_lo > height - 0.5f) return true;
+    const int tx0 = std::max(int(std::floor((u_lo + 0.5f) / tile)), 0);
+    const int tx1 = std::min(int(std::floor((u_hi + 0.5f) / tile)), tiles_x - 1);
+    const int ty0 = std::max(int(std::floor((v_lo + 0.5f) / tile)), 0);
+    const int ty1 = std::min(int(std::floor((v_hi + 0.5f) / tile)), tiles_y - 1);
+    if ((tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 256) return false;  // not worth the scan
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) {
+        const Tile& t = tiles[std::size_t(ty) * tiles_x + tx];
+        if (t.z_max > 0.0f && z_hi >= t.z_min - t.band && z_lo <= t.z_max + t.band) return false;
+      }
+    return true;
+  };
 
   layer.beginChange();
-  struct Candidate {
-    BlockIndex index;
-    Block* existing;  // nullptr: not allocated yet
-  };
-  std::vector<Candidate> candidates;
-  candidates.reserve(keys.size());
-  for (const std::uint64_t key : keys) {
-    const BlockIndex index = unpackBlockIndex(key);
-    candidates.push_back({index, layer.findBlock(index)});
-  }
+  std::vector<Block*> existing(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) existing[i] = layer.findBlock(candidates[i]);
 
   // Per-thread results: updated counts and the new blocks that received data.
   struct Local {
@@ -264,48 +388,32 @@ IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthIma
     std::vector<std::pair<BlockIndex, std::unique_ptr<Block>>> new_blocks;
     std::vector<Block*> changed;
   };
-  auto process = [&](std::size_t begin, std::size_t end, Local& local) {
+  tbb::enumerable_thread_specific<Local> per_thread;
+  forRange(candidates.size(), 16, [&](std::size_t begin, std::size_t end) {
+    Local& local = per_thread.local();
     std::unique_ptr<Block> scratch;
     for (std::size_t i = begin; i < end; ++i) {
-      const Candidate& c = candidates[i];
-      Block* target = c.existing;
+      if (missesTheBand(candidates[i])) continue;
+      Block* target = existing[i];
       if (!target) {
         if (!scratch) scratch = std::make_unique<Block>();
         target = scratch.get();
       }
-      const int n = integrateBlock(frame, config_, voxel_size, epsilon, c.index, *target);
+      const int n =
+          scaled
+              ? integrateBlock<true>(frame, config_, voxel_size, epsilon, candidates[i], *target)
+              : integrateBlock<false>(frame, config_, voxel_size, epsilon, candidates[i], *target);
       if (n == 0) continue;
       ++local.updated_blocks;
       local.updated_voxels += std::size_t(n);
-      if (c.existing)
-        local.changed.push_back(c.existing);
+      if (existing[i])
+        local.changed.push_back(existing[i]);
       else
-        local.new_blocks.emplace_back(c.index, std::move(scratch));
+        local.new_blocks.emplace_back(candidates[i], std::move(scratch));
     }
-  };
+  });
 
-  std::vector<Local> locals;
-  if (config_.num_threads == 1) {
-    locals.resize(1);
-    process(0, candidates.size(), locals[0]);
-  } else {
-    tbb::enumerable_thread_specific<Local> per_thread;
-    auto run = [&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 16),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          process(range.begin(), range.end(), per_thread.local());
-                        });
-    };
-    if (config_.num_threads > 1) {
-      tbb::task_arena arena(config_.num_threads);
-      arena.execute(run);
-    } else {
-      run();
-    }
-    for (Local& local : per_thread) locals.push_back(std::move(local));
-  }
-
-  for (Local& local : locals) {
+  for (Local& local : per_thread) {
     stats.updated_blocks += local.updated_blocks;
     stats.updated_voxels += local.updated_voxels;
     stats.new_blocks += local.new_blocks.size();

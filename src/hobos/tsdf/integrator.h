@@ -3,6 +3,7 @@
 // Eq. (1)), with the quadratic-decay weight of voxblox.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include "hobos/core/camera.h"
@@ -37,11 +38,12 @@ struct IntegratorConfig {
   // far better where surfaces are seen obliquely (tests/tsdf/test_integrator.cpp).
   DistanceMode distance_mode = DistanceMode::kProjective;
   // Pixels that see their surface at more than this angle from its normal are not
-  // integrated (they sit on depth edges or graze the surface). <= 0: keep all.
-  float max_incidence_rad = 1.3f;  // 75 degrees
-  float max_weight = 0.0f;         // cap of w(v); <= 0 means no cap (Eq. (1) as written)
-  int tile_px = 8;                 // pixel tile used to find the blocks a frame touches
-  int num_threads = 0;             // 0: all cores (oneTBB), 1: single thread
+  // integrated (they sit on depth edges or graze the surface). <= 0: keep all (the classic
+  // rule); point-to-plane needs a limit, e.g. 1.3 (75 degrees).
+  float max_incidence_rad = 0.0f;
+  float max_weight = 0.0f;  // cap of w(v); <= 0 means no cap (Eq. (1) as written)
+  int tile_px = 8;          // pixel tile used to find the blocks a frame touches
+  int num_threads = 0;      // 0: all cores (oneTBB), 1: single thread
 
   [[nodiscard]] bool isValid(std::string* error) const;
 };
@@ -74,6 +76,9 @@ inline void fuseMeasurement(Voxel& voxel, float d_m, float w, float max_weight) 
 class TsdfIntegrator {
  public:
   explicit TsdfIntegrator(IntegratorConfig config);
+  ~TsdfIntegrator();
+  TsdfIntegrator(const TsdfIntegrator&);
+  TsdfIntegrator& operator=(const TsdfIntegrator&);
 
   [[nodiscard]] const IntegratorConfig& config() const { return config_; }
 
@@ -85,6 +90,8 @@ class TsdfIntegrator {
 
  private:
   IntegratorConfig config_;
+  struct Threads;  // the oneTBB arena, made once
+  std::shared_ptr<Threads> threads_;
 };
 
 }  // namespace hobos::tsdf

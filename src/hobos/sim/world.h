@@ -1,0 +1,39 @@
+#pragma once
+// A simulated world: its ground-truth geometry, the box the robots are to explore, where the
+// robots start and the objects they are to find (plain data; world frame, metres, z up).
+
+#include <string>
+#include <vector>
+
+#include "hobos/core/aabb.h"
+#include "hobos/core/types.h"
+#include "hobos/sim/world_mesh.h"
+
+namespace hobos::sim {
+
+// A ground robot's start pose: its centre on the floor (z is the floor height under it)
+// and its heading about the world's z axis (0 = facing +x).
+struct RobotStart {
+  std::string name;
+  Vec3d position_world = Vec3d::Zero();
+  double yaw_rad = 0.0;
+};
+
+// An object of the search task (HOBOS' scavenger hunt): a box of the given size whose
+// centre is at position_world. It is not part of WorldMesh; whoever renders it adds it.
+struct ObjectToFind {
+  std::string name;
+  Vec3d position_world = Vec3d::Zero();
+  Vec3d size_m = Vec3d::Constant(0.3);
+  double yaw_rad = 0.0;
+};
+
+struct World {
+  std::string name;
+  WorldMesh mesh;
+  Aabb explore_box;
+  std::vector<RobotStart> robot_starts;
+  std::vector<ObjectToFind> objects;
+};
+
+}  // namespace hobos::sim
