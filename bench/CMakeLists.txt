@@ -1,2 +1,28 @@
 # Benchmarks. Open3D is only a baseline to compare against: linked here when found,
 # never by the library.
+
+# tsdf_vs_open3d: HOBOS's TSDF integration against Open3D's ScalableTSDFVolume on RGB-D
+# frames. Without Open3D it is built as a HOBOS-only variant of the same program.
+find_package(Open3D QUIET)
+find_package(OpenMP QUIET COMPONENTS CXX)
+
+add_executable(tsdf_vs_open3d tsdf_vs_open3d.cpp)
+target_link_libraries(tsdf_vs_open3d PRIVATE hobos::io hobos::tsdf CLI11::CLI11
+                                             nlohmann_json::nlohmann_json)
+hobos_warnings(tsdf_vs_open3d)
+
+if(Open3D_FOUND AND OpenMP_CXX_FOUND)
+  message(STATUS "tsdf_vs_open3d: comparing against Open3D ${Open3D_VERSION}")
+  # Only this object sees Open3D's headers (system headers, as for every imported target);
+  # it gets -Wall -Wextra but not -Wpedantic.
+  add_library(tsdf_bench_open3d OBJECT open3d_tsdf_runner.cpp)
+  target_link_libraries(tsdf_bench_open3d PRIVATE hobos::core Open3D::Open3D
+                                                  OpenMP::OpenMP_CXX)
+  target_compile_options(tsdf_bench_open3d PRIVATE -Wall -Wextra)
+  target_compile_definitions(tsdf_bench_open3d PRIVATE HOBOS_WITH_OPEN3D)
+  target_compile_definitions(tsdf_vs_open3d PRIVATE HOBOS_WITH_OPEN3D)
+  target_link_libraries(tsdf_vs_open3d PRIVATE tsdf_bench_open3d $<LINK_ONLY:Open3D::Open3D>
+                                               $<LINK_ONLY:OpenMP::OpenMP_CXX>)
+else()
+  message(STATUS "tsdf_vs_open3d: Open3D (or OpenMP) not found, building the HOBOS-only variant")
+endif()

@@ -27,8 +27,9 @@ struct FrameView {
 // z_min - band and z_max + band holds every voxel the tile can update.
 struct Tile {
   float z_min = std::numeric_limits<float>::infinity();
-  float z_max = 0.0f;  // 0: no valid pixel
-  float band = 0.0f;   // d_max / (smallest distance scale in the tile)
+  float z_max = 0.0f;               // 0: no valid pixel
+  float band = 0.0f;                // d_max / (smallest distance scale in the tile)
+  BlockIndex blocks_lo, blocks_hi;  // the block box of the slab
 };
 
 // Updates one block by Eq. (1); returns the number of voxels updated. kScaled: the
@@ -241,6 +242,8 @@ IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthIma
       if (scale[i] <= 0.0f) clean[i] = 0.0f;  // rejected: no measurement from here on
   }
 
+  const Eigen::Matrix3d R = T_layer_sensor.linear();
+  const Eigen::Vector3d t_ls = T_layer_sensor.translation();
   // Tiles of pixels and the slab of space each can update: |d| <= d_max holds where
   // |depth - z| <= d_max / s.
   const int tile = config_.tile_px;
@@ -268,44 +271,44 @@ IntegrationStats TsdfIntegrator::integrateDepth(TsdfLayer& layer, const DepthIma
         t.z_min = z_lo;
         t.z_max = z_hi;
         t.band = truncation / std::max(s_min, 1e-3f);
+        if (t.z_max <= 0.0f) continue;
+        // The block box of the tile's slab: the slab is convex, so the box of its eight
+        // corners holds it.
+        const double z_near = std::max(double(t.z_min) - t.band, double(kMinVoxelDepthM));
+        const double z_far = double(t.z_max) + t.band;
+        const double u_edge[2] = {tx * tile - 0.5, std::min((tx + 1) * tile, width) - 0.5};
+        const double v_edge[2] = {double(ty) * tile - 0.5,
+                                  std::min(int(ty + 1) * tile, height) - 0.5};
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+        Eigen::Vector3d hi = -lo;
+        for (int corner = 0; corner < 8; ++corner) {
+          const double z = (corner & 4) ? z_far : z_near;
+          const Eigen::Vector3d p_sensor((u_edge[corner & 1] - K.cx_px) / K.fx_px * z,
+                                         (v_edge[(corner >> 1) & 1] - K.cy_px) / K.fy_px * z, z);
+          const Eigen::Vector3d p_layer = R * p_sensor + t_ls;
+          lo = lo.cwiseMin(p_layer);
+          hi = hi.cwiseMax(p_layer);
+        }
+        t.blocks_lo = (lo / block_size).array().floor().cast<int>();
+        t.blocks_hi = (hi / block_size).array().floor().cast<int>();
       }
   });
 
-  // Candidate blocks: the block box of each tile's slab (the slab is convex, so the box of
-  // its eight corners holds it), deduplicated.
-  const Eigen::Matrix3d R = T_layer_sensor.linear();
-  const Eigen::Vector3d t_ls = T_layer_sensor.translation();
-  std::vector<std::pair<BlockIndex, BlockIndex>> boxes;
+  // Candidate blocks: the union of the tiles' block boxes.
   BlockIndex all_lo = BlockIndex::Constant(std::numeric_limits<int>::max());
   BlockIndex all_hi = BlockIndex::Constant(std::numeric_limits<int>::min());
-  for (int ty = 0; ty < tiles_y; ++ty)
-    for (int tx = 0; tx < tiles_x; ++tx) {
-      const Tile& t = tiles[std::size_t(ty) * tiles_x + tx];
-      if (t.z_max <= 0.0f) continue;
-      const double z_near = std::max(double(t.z_min) - t.band, double(kMinVoxelDepthM));
-      const double z_far = double(t.z_max) + t.band;
-      const double u_edge[2] = {tx * tile - 0.5, std::min((tx + 1) * tile, width) - 0.5};
-      const double v_edge[2] = {ty * tile - 0.5, std::min((ty + 1) * tile, height) - 0.5};
-      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-      Eigen::Vector3d hi = -lo;
-      for (int corner = 0; corner < 8; ++corner) {
-        const double z = (corner & 4) ? z_far : z_near;
-        const Eigen::Vector3d p_sensor((u_edge[corner & 1] - K.cx_px) / K.fx_px * z,
-                                       (v_edge[(corner >> 1) & 1] - K.cy_px) / K.fy_px * z, z);
-        const Eigen::Vector3d p_layer = R * p_sensor + t_ls;
-        lo = lo.cwiseMin(p_layer);
-        hi = hi.cwiseMax(p_layer);
-      }
-      const BlockIndex b0 = (lo / block_size).array().floor().cast<int>();
-      const BlockIndex b1 = (hi / block_size).array().floor().cast<int>();
-      boxes.emplace_back(b0, b1);
-      all_lo = all_lo.cwiseMin(b0);
-      all_hi = all_hi.cwiseMax(b1);
-    }
-  if (boxes.empty() && !config_.carve_free_space) return stats;
-  if (boxes.empty()) all_lo = all_hi = BlockIndex::Zero();
+  bool any = false;
+  for (const Tile& t : tiles) {
+    if (t.z_max <= 0.0f) continue;
+    any = true;
+    all_lo = all_lo.cwiseMin(t.blocks_lo);
+    all_hi = all_hi.cwiseMax(t.blocks_hi);
+  }
+  if (!any && !config_.carve_free_space) return stats;
+  if (!any) all_lo = all_hi = BlockIndex::Zero();
   BlockSet block_set(all_lo, all_hi);
-  for (const auto& [b0, b1] : boxes) block_set.insertBox(b0, b1);
+  for (const Tile& t : tiles)
+    if (t.z_max > 0.0f) block_set.insertBox(t.blocks_lo, t.blocks_hi);
 
   const Transform T_sensor_layer = T_layer_sensor.inverse();
   // With carving, existing blocks anywhere in the frustum may be cleared as well.
