@@ -12,8 +12,12 @@
 #include "hobos/core/error.h"
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_writer.h"
+#include "hobos/io/world_file.h"
 #include "hobos/mission/map_job.h"
+#include "hobos/mission/sim_mission.h"
+#include "hobos/mission/sim_outputs.h"
 #include "hobos/sim/demo_world.h"
+#include "hobos/sim/world_generators.h"
 
 namespace fs = std::filesystem;
 using namespace hobos;
@@ -190,6 +194,86 @@ int runMap(const MapOptions& o) {
   return 0;
 }
 
+struct SimOptions {
+  std::string world = "carpark";
+  std::uint64_t seed = 1;
+  int robots = 1;
+  std::string route = "loop";
+  int laps = 1;
+  bool true_poses = false;
+  double drift_percent = 1.0;
+  float voxel_m = 0.05f;
+  float truncation_m = 0.5f;
+  fs::path out = "hobos-sim";
+};
+
+void addSimCommand(CLI::App& app, SimOptions& o) {
+  CLI::App* sim = app.add_subcommand(
+      "sim",
+      "Run robots along a scripted route in a simulated world; each maps its stereo-like "
+      "depth with its drifting odometry. Writes maps, images, trajectories and metrics.json.");
+  sim->add_option("--world", o.world,
+                  "A world generator (carpark, storage, office, maze, hobos_u, hobos_holes) or a "
+                  "world file (.yaml)")
+      ->capture_default_str();
+  sim->add_option("--seed", o.seed, "Seed of the world generator and of all noise")
+      ->capture_default_str();
+  sim->add_option("--robots", o.robots, "Number of robots")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sim->add_option("--route", o.route, "Route of the world to drive (e.g. loop)")
+      ->capture_default_str();
+  sim->add_option("--laps", o.laps, "Laps of a closed route (2: the paper's double loop)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sim->add_flag("--true-poses", o.true_poses, "Map with ground-truth poses instead of odometry");
+  sim->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  sim->add_option("--voxel", o.voxel_m, "Voxel size in metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sim->add_option("--truncation", o.truncation_m, "Truncation distance d_max in metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sim->add_option("--out", o.out, "Output folder")->capture_default_str();
+}
+
+int runSim(const SimOptions& o) {
+  const fs::path world_path(o.world);
+  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
+                               ? io::loadWorldFile(world_path)
+                               : sim::generateWorld(o.world, o.seed);
+  mission::SimMissionConfig config;
+  config.robots = o.robots;
+  config.route = o.route;
+  config.laps = o.laps;
+  config.seed = o.seed;
+  config.map_with_true_poses = o.true_poses;
+  config.odometry.drift_percent = o.drift_percent;
+  config.map.voxel_size_m = o.voxel_m;
+  config.map.integrator.truncation_m = o.truncation_m;
+  std::printf("world %s: %zu triangles, %d robot(s), route '%s' x%d\n", world.name.c_str(),
+              world.mesh.triangles.size(), o.robots, o.route.c_str(), o.laps);
+  ProgressBar bar("simulating");
+  const mission::SimMissionResult result = mission::runSimMission(
+      world, config, [&](double, double done) { bar(std::size_t(done * 1000), 1000); });
+  bar(1000, 1000);
+  fs::create_directories(o.out);
+  mission::writeSimOutputs(o.out, result, config);
+  for (const mission::RobotRun& run : result.robots)
+    std::printf(
+        "%s: %d depth frames, %.1f m driven, odometry end error %.2f m, map mean error %.3f m, "
+        "completeness %.1f%%%s\n",
+        run.name.c_str(), run.depth_frames, run.trajectory.length_m, run.trajectory.final_error_m,
+        run.accuracy.mean_error_m, 100.0 * run.accuracy.completeness,
+        run.collided ? " (collided)" : "");
+  std::printf("simulated %.1f s in %.1f s wall time (%.1fx real time); wrote %s/metrics.json\n",
+              result.sim_time_s, result.wall_time_s,
+              result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0, o.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,9 +281,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   MapOptions map_options;
   addMapCommand(app, map_options);
+  SimOptions sim_options;
+  addSimCommand(app, sim_options);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("map")) return runMap(map_options);
+    if (app.got_subcommand("sim")) return runSim(sim_options);
   } catch (const InputError& e) {
     std::fprintf(stderr, "hobos: %s\n", e.what());
     return 2;

@@ -8,6 +8,7 @@
 
 #include "hobos/core/error.h"
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/image_file.h"
 
 namespace hobos::io {
 namespace fs = std::filesystem;
@@ -29,16 +30,7 @@ void writeSevenScenesIntrinsics(const fs::path& dir, const PinholeIntrinsics& K)
 
 void writeSevenScenesFrame(const fs::path& dir, std::size_t index, const DepthImage& depth,
                            const Transform& T_world_camera) {
-  cv::Mat mm(depth.height_px, depth.width_px, CV_16UC1);
-  for (int v = 0; v < depth.height_px; ++v)
-    for (int u = 0; u < depth.width_px; ++u) {
-      const double z_mm = std::round(double(depth.at(u, v)) * 1000.0);
-      mm.at<std::uint16_t>(v, u) = (z_mm > 0.0 && z_mm < 65535.0) ? std::uint16_t(z_mm) : 0;
-    }
-  const fs::path png = dir / (frameStem(index) + ".depth.png");
-  std::vector<std::uint8_t> encoded;
-  if (!cv::imencode(".png", mm, encoded)) throw InputError("cannot encode " + png.string());
-  writeFileAtomically(png, encoded);
+  writeDepthPngMm(dir / (frameStem(index) + ".depth.png"), depth);
   writeFileAtomically(dir / (frameStem(index) + ".pose.txt"), [&](std::ostream& out) {
     out << std::setprecision(17);
     for (int row = 0; row < 4; ++row)

@@ -28,12 +28,21 @@ struct ObjectToFind {
   double yaw_rad = 0.0;
 };
 
+// A scripted route on the floor: waypoints (x, y) in the world frame, driven in order; a
+// closed route returns to its first waypoint.
+struct Route {
+  std::string name;
+  std::vector<Eigen::Vector2d> waypoints_world;
+  bool closed = true;
+};
+
 struct World {
   std::string name;
   WorldMesh mesh;
   Aabb explore_box;
   std::vector<RobotStart> robot_starts;
   std::vector<ObjectToFind> objects;
+  std::vector<Route> routes;  // named routes the world offers (e.g. "loop")
 };
 
 }  // namespace hobos::sim

@@ -255,7 +255,15 @@ World generateCarpark(std::uint64_t seed) {
   Random object_random(seed, 2);
   builder.sampleObjects(object_random, {Vec2d(0, 0), Vec2d(kLength, kWidth)}, 4);
   builder.setExploreBox(Vec3d(0, 0, 0), Vec3d(kLength, kWidth, kCeiling));
-  return builder.take();
+  World world = builder.take();
+  // The loop of the paper's car park runs: east along the south half of the aisle, back
+  // west along its north half.
+  world.routes.push_back(
+      Route{"loop",
+            {Vec2d(2.0, kWidth / 2 - 1.0), Vec2d(kLength - 2.0, kWidth / 2 - 1.0),
+             Vec2d(kLength - 2.0, kWidth / 2 + 1.0), Vec2d(2.0, kWidth / 2 + 1.0)},
+            true});
+  return world;
 }
 
 World generateStorage(std::uint64_t seed) {

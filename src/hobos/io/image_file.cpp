@@ -1,0 +1,43 @@
+#include "hobos/io/image_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
+#include "hobos/core/error.h"
+#include "hobos/io/atomic_file.h"
+
+namespace hobos::io {
+namespace {
+
+void writePng(const std::filesystem::path& path, const cv::Mat& image) {
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw InputError("cannot encode " + path.string());
+  writeFileAtomically(path, bytes);
+}
+
+}  // namespace
+
+void writeDepthPngMm(const std::filesystem::path& path, const DepthImage& depth) {
+  cv::Mat mm(depth.height_px, depth.width_px, CV_16UC1);
+  for (int v = 0; v < depth.height_px; ++v)
+    for (int u = 0; u < depth.width_px; ++u) {
+      const double z_mm = std::round(double(depth.at(u, v)) * 1000.0);
+      mm.at<std::uint16_t>(v, u) = (z_mm > 0.0 && z_mm < 65535.0) ? std::uint16_t(z_mm) : 0;
+    }
+  writePng(path, mm);
+}
+
+void writeDepthPreviewPng(const std::filesystem::path& path, const DepthImage& depth,
+                          float max_depth_m) {
+  cv::Mat grey(depth.height_px, depth.width_px, CV_8UC1);
+  for (int v = 0; v < depth.height_px; ++v)
+    for (int u = 0; u < depth.width_px; ++u) {
+      const float z = depth.at(u, v);
+      grey.at<std::uint8_t>(v, u) =
+          z > 0.0f ? std::uint8_t(255.0f - 200.0f * std::min(z / max_depth_m, 1.0f)) : 0;
+    }
+  writePng(path, grey);
+}
+
+}  // namespace hobos::io

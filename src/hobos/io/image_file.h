@@ -1,0 +1,16 @@
+#pragma once
+// Sensor images as PNG files a person can open.
+
+#include <filesystem>
+
+#include "hobos/core/camera.h"
+
+namespace hobos::io {
+
+// 16-bit PNG in millimetres (the 7-Scenes convention; 0 = no measurement).
+void writeDepthPngMm(const std::filesystem::path& path, const DepthImage& depth);
+// 8-bit grey PNG for looking at: near is bright, no measurement is black.
+void writeDepthPreviewPng(const std::filesystem::path& path, const DepthImage& depth,
+                          float max_depth_m);
+
+}  // namespace hobos::io

@@ -1,0 +1,267 @@
+#include "hobos/mission/sim_mission.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "hobos/core/error.h"
+#include "hobos/sim/mesh_distance.h"
+#include "hobos/sim/ray_caster.h"
+#include "hobos/sim/sim_clock.h"
+
+namespace hobos::mission {
+namespace {
+
+// The camera frame (x right, y down, z forward) in the robot frame (x forward, z up).
+Transform robotFromCamera() {
+  Transform T = Transform::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return T;
+}
+
+std::uint64_t cellKey(const Vec3d& p, double cell_m) {
+  const auto c = [&](double v) {
+    return std::uint64_t(std::int64_t(std::floor(v / cell_m)) + (1 << 20)) & 0x1FFFFF;
+  };
+  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
+}
+
+std::string describe(const Eigen::Vector2d& p) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "(%.2f, %.2f)", p.x(), p.y());
+  return text;
+}
+
+// Refuses a route segment that the robot's body cannot drive along.
+void checkRoute(const sim::Route& route, const sim::DiffDriveConfig& robot,
+                const sim::RayCaster& caster, const sim::WorldMesh& mesh) {
+  const auto& w = route.waypoints_world;
+  const std::size_t segments = route.closed ? w.size() : w.size() - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const Eigen::Vector2d a = w[i], b = w[(i + 1) % w.size()];
+    const Eigen::Vector2d along = (b - a).normalized(), side(-along.y(), along.x());
+    for (const double offset : {-robot.footprint_radius_m, 0.0, robot.footprint_radius_m})
+      for (const double h :
+           {robot.min_check_height_m, 0.5 * robot.body_height_m, robot.body_height_m}) {
+        const Vec3d from((a + offset * side).x(), (a + offset * side).y(), robot.floor_z_m + h);
+        const Vec3d to((b + offset * side).x(), (b + offset * side).y(), robot.floor_z_m + h);
+        const double length = (to - from).norm();
+        if (length <= 0.0) continue;
+        if (const auto hit = caster.castRay(from, (to - from) / length, length)) {
+          const std::uint32_t surface = mesh.surface_ids[hit->triangle];
+          throw InputError("route '" + route.name + "' segment " + std::to_string(i + 1) +
+                           " from " + describe(a) + " to " + describe(b) + " runs into '" +
+                           mesh.surface_names[surface] + "'");
+        }
+      }
+  }
+}
+
+}  // namespace
+
+bool SimMissionConfig::isValid(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (robots < 1) return fail("at least one robot");
+  if (laps < 1) return fail("at least one lap");
+  if (!(depth_hz > 0.0) || !(control_hz >= depth_hz)) return fail("rates: 0 < depth <= control");
+  std::string inner;
+  if (!camera.isValid(&inner)) return fail("camera: " + inner);
+  if (!robot.isValid(&inner)) return fail("robot: " + inner);
+  if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
+  if (!map.isValid(&inner)) return fail("map: " + inner);
+  return true;
+}
+
+MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
+                        const std::vector<Vec3d>& seen_surface_world, double threshold_m) {
+  MapAccuracy out;
+  out.vertices = mesh.vertices.size();
+  out.seen_points = seen_surface_world.size();
+  if (!mesh.vertices.empty()) {
+    const sim::MeshDistance distance(world);
+    std::vector<double> errors;
+    errors.reserve(mesh.vertices.size());
+    for (const Vec3f& v : mesh.vertices)
+      if (const auto c = distance.closest(v.cast<double>())) errors.push_back(c->distance_m);
+    if (!errors.empty()) {
+      double sum = 0.0;
+      for (double e : errors) sum += e;
+      out.mean_error_m = sum / double(errors.size());
+      std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+      out.median_error_m = errors[errors.size() / 2];
+    }
+  }
+  // Completeness: seen surface samples with a mesh vertex within the threshold, found
+  // through a hash of the vertices in cells of the threshold's size.
+  std::unordered_map<std::uint64_t, std::vector<Vec3f>> cells;
+  for (const Vec3f& v : mesh.vertices) cells[cellKey(v.cast<double>(), threshold_m)].push_back(v);
+  std::size_t near = 0;
+  for (const Vec3d& p : seen_surface_world) {
+    bool found = false;
+    for (int dz = -1; dz <= 1 && !found; ++dz)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dx = -1; dx <= 1 && !found; ++dx) {
+          const auto it = cells.find(cellKey(p + threshold_m * Vec3d(dx, dy, dz), threshold_m));
+          if (it == cells.end()) continue;
+          for (const Vec3f& v : it->second)
+            if ((v.cast<double>() - p).norm() <= threshold_m) found = true;
+        }
+    near += found;
+  }
+  out.completeness = seen_surface_world.empty() ? 0.0 : double(near) / double(out.seen_points);
+  return out;
+}
+
+TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
+                                const std::vector<StampedPose>& estimate) {
+  TrajectoryError out;
+  const std::size_t n = std::min(truth.size(), estimate.size());
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e =
+        (truth[i].T_world_robot.translation() - estimate[i].T_world_robot.translation()).norm();
+    sum2 += e * e;
+    if (i > 0)
+      out.length_m +=
+          (truth[i].T_world_robot.translation() - truth[i - 1].T_world_robot.translation()).norm();
+  }
+  if (n > 0) {
+    out.rmse_m = std::sqrt(sum2 / double(n));
+    out.final_error_m =
+        (truth[n - 1].T_world_robot.translation() - estimate[n - 1].T_world_robot.translation())
+            .norm();
+  }
+  return out;
+}
+
+SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& config,
+                               const MissionProgress& progress) {
+  std::string error;
+  if (!config.isValid(&error)) throw InputError("invalid mission: " + error);
+  const auto route_it = std::find_if(world.routes.begin(), world.routes.end(),
+                                     [&](const sim::Route& r) { return r.name == config.route; });
+  if (route_it == world.routes.end())
+    throw InputError("world '" + world.name + "' has no route '" + config.route +
+                     "'; give waypoints in a world file");
+  if (int(world.robot_starts.size()) < config.robots)
+    throw InputError("world '" + world.name + "' has " + std::to_string(world.robot_starts.size()) +
+                     " robot starts, " + std::to_string(config.robots) + " robots asked for");
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const sim::RayCaster caster(world.mesh);
+  checkRoute(*route_it, config.robot, caster, world.mesh);
+
+  struct Robot {
+    sim::DiffDriveRobot body;
+    sim::DriftingOdometry odometry;
+    RouteFollower follower;
+  };
+  SimMissionResult result;
+  result.world = world.name;
+  std::vector<Robot> robots;
+  for (int i = 0; i < config.robots; ++i) {
+    const sim::RobotStart& s = world.robot_starts[std::size_t(i)];
+    const sim::Pose2d start{s.position_world.x(), s.position_world.y(), s.yaw_rad};
+    sim::DiffDriveConfig body = config.robot;
+    body.floor_z_m = s.position_world.z();
+    robots.push_back(Robot{sim::DiffDriveRobot(body, start),
+                           sim::DriftingOdometry(config.odometry, config.seed * 1000 + i, start),
+                           RouteFollower(*route_it, config.laps, start, config.follower)});
+    if (!robots.back().body.footprintClear(start, caster))
+      throw InputError("robot '" + s.name + "' starts inside geometry");
+    RobotRun run;
+    run.name = s.name.empty() ? "robot" + std::to_string(i) : s.name;
+    run.map = std::make_unique<manifold::ManifoldMap>(RobotId(i), config.map);
+    result.robots.push_back(std::move(run));
+  }
+
+  sim::DepthCameraConfig camera_config = config.camera;
+  const Transform T_robot_camera = robotFromCamera();
+  sim::SimClock clock(sim::SimClockConfig{std::int64_t(std::llround(1e9 / config.control_hz))});
+  sim::Rate depth_rate = clock.rate(config.depth_hz);
+  const double dt = clock.step_s();
+  std::vector<std::unordered_set<std::uint64_t>> seen_cells(robots.size());
+  double total_length = 0.0, travelled_m = 0.0;
+  for (const Robot& r : robots) total_length += r.follower.lengthM();
+
+  while (clock.now_s() < config.max_time_s) {
+    bool all_done = true;
+    const bool depth_due = depth_rate.due(clock.tick());
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      Robot& robot = robots[i];
+      RobotRun& run = result.robots[i];
+      const double z = robot.body.config().floor_z_m;
+      run.true_trajectory.push_back({clock.now_s(), robot.body.T_world_base()});
+      run.estimated_trajectory.push_back({clock.now_s(), robot.odometry.T_world_robot(z)});
+      if (depth_due) {
+        camera_config.seed = config.seed * 7919 + i;
+        const sim::DepthCamera camera(camera_config);
+        const Transform T_world_camera =
+            robot.body.T_world_mount(robot.body.config().camera_height_m) * T_robot_camera;
+        const DepthImage depth =
+            camera.render(caster, T_world_camera, std::uint64_t(run.depth_frames));
+        const Transform T_world_camera_estimated =
+            config.map_with_true_poses
+                ? T_world_camera
+                : robot.odometry.T_world_robot(z) *
+                      Transform(Eigen::Translation3d(0, 0, robot.body.config().camera_height_m)) *
+                      T_robot_camera;
+        run.map->privateMap().integrate(manifold::DepthFrame{
+            depth, camera.intrinsics(), T_world_camera_estimated, clock.now_s()});
+        // What the camera saw of the world, in 5 cm cells, for completeness.
+        const PinholeIntrinsics& K = camera.intrinsics();
+        for (int v = 0; v < depth.height_px; v += 4)
+          for (int u = 0; u < depth.width_px; u += 4) {
+            const float d = depth.at(u, v);
+            if (d <= 0.0f) continue;
+            const Vec3d p =
+                T_world_camera * Vec3d((u - K.cx_px) / K.fx_px * d, (v - K.cy_px) / K.fy_px * d, d);
+            if (seen_cells[i].insert(cellKey(p, config.completeness_threshold_m)).second)
+              run.seen_surface_world.push_back(p);
+          }
+        if (std::find(config.saved_frames.begin(), config.saved_frames.end(), run.depth_frames) !=
+            config.saved_frames.end())
+          result.saved.push_back({int(i), run.depth_frames, depth});
+        ++run.depth_frames;
+      }
+      const auto command = robot.follower.command(robot.body.pose());
+      if (!command || run.collided) {
+        run.finished = !run.collided;
+        continue;
+      }
+      all_done = false;
+      const sim::StepResult step = robot.body.step(dt, *command, caster);
+      robot.odometry.update(step.delta);
+      if (step.collided) run.collided = true;
+      travelled_m += step.distance_m;
+    }
+    clock.advance();
+    if (progress && clock.tick() % 20 == 0)
+      progress(clock.now_s(), total_length > 0.0 ? std::min(1.0, travelled_m / total_length) : 1.0);
+    if (all_done) break;
+  }
+  result.sim_time_s = clock.now_s();
+
+  std::vector<Vec3d> all_seen;
+  for (RobotRun& run : result.robots) {
+    run.map->privateMap().terminateActive();
+    run.mesh = run.map->mesh();
+    run.trajectory = trajectoryError(run.true_trajectory, run.estimated_trajectory);
+    run.accuracy =
+        mapAccuracy(run.mesh, world.mesh, run.seen_surface_world, config.completeness_threshold_m);
+    manifold::appendMesh(result.merged_mesh, run.mesh);
+    all_seen.insert(all_seen.end(), run.seen_surface_world.begin(), run.seen_surface_world.end());
+  }
+  result.merged_accuracy =
+      mapAccuracy(result.merged_mesh, world.mesh, all_seen, config.completeness_threshold_m);
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace hobos::mission

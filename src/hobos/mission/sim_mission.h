@@ -1,0 +1,104 @@
+#pragma once
+// The first simulated missions (issue 3): N robots driven along a scripted route in a
+// simulated world, each mapping its own depth with the pose its odometry estimates, and the
+// metrics of the result against the world's ground truth.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hobos/core/mesh.h"
+#include "hobos/manifold/manifold_map.h"
+#include "hobos/mission/route_follower.h"
+#include "hobos/sim/depth_camera.h"
+#include "hobos/sim/diff_drive.h"
+#include "hobos/sim/odometry.h"
+#include "hobos/sim/world.h"
+
+namespace hobos::mission {
+
+struct SimMissionConfig {
+  int robots = 1;
+  std::string route = "loop";
+  int laps = 1;              // 2: the paper's double loop
+  double depth_hz = 5.0;     // paper: ELAS depth at 5 Hz
+  double control_hz = 20.0;  // paper: odometry and control at 20 Hz
+  bool map_with_true_poses = false;
+  sim::DepthCameraConfig camera;  // 640x512, 0.5-5 m, stereo-like noise
+  sim::DiffDriveConfig robot;
+  sim::OdometryConfig odometry;
+  RouteFollowerConfig follower;
+  manifold::PrivateMapConfig map;  // paper: 5 cm voxels, d_max 0.5 m, 3 m / 90 degree patches
+  std::uint64_t seed = 1;
+  double max_time_s = 3600.0;
+  double completeness_threshold_m = 0.05;
+  std::vector<int> saved_frames = {10};  // depth frames of which images are kept
+
+  [[nodiscard]] bool isValid(std::string* error) const;
+};
+
+struct StampedPose {
+  double time_s;
+  Transform T_world_robot;
+};
+
+struct MapAccuracy {
+  std::size_t vertices = 0;
+  double mean_error_m = 0.0;  // mesh vertex to world surface
+  double median_error_m = 0.0;
+  std::size_t seen_points = 0;  // world surface samples the robot's camera saw (5 cm cells)
+  double completeness = 0.0;    // of those, the part within the threshold of the mesh
+};
+
+struct TrajectoryError {
+  double length_m = 0.0;
+  double rmse_m = 0.0;         // estimated vs true positions over the run
+  double final_error_m = 0.0;  // at the end of the run
+};
+
+struct SavedFrame {
+  int robot = 0;
+  int frame = 0;
+  DepthImage depth;
+};
+
+struct RobotRun {
+  std::string name;
+  std::unique_ptr<manifold::ManifoldMap> map;
+  std::vector<StampedPose> true_trajectory, estimated_trajectory;
+  std::vector<Vec3d> seen_surface_world;
+  int depth_frames = 0;
+  bool collided = false;
+  bool finished = false;  // reached the end of its route
+  TrajectoryError trajectory;
+  MapAccuracy accuracy;
+  TriangleMesh mesh;  // its map, world frame
+};
+
+struct SimMissionResult {
+  std::string world;
+  std::vector<RobotRun> robots;
+  std::vector<SavedFrame> saved;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  TriangleMesh merged_mesh;
+  MapAccuracy merged_accuracy;
+};
+
+using MissionProgress = std::function<void(double sim_time_s, double route_done_fraction)>;
+
+// Runs the mission to its end (every robot at the end of its route, or max_time_s).
+// Throws InputError naming the robot or the route if the world does not allow it.
+[[nodiscard]] SimMissionResult runSimMission(const sim::World& world,
+                                             const SimMissionConfig& config,
+                                             const MissionProgress& progress = {});
+
+// Metrics against the world's ground truth.
+[[nodiscard]] MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
+                                      const std::vector<Vec3d>& seen_surface_world,
+                                      double threshold_m);
+[[nodiscard]] TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
+                                              const std::vector<StampedPose>& estimate);
+
+}  // namespace hobos::mission

@@ -1,0 +1,82 @@
+#include "hobos/mission/sim_outputs.h"
+
+#include <nlohmann/json.hpp>
+
+#include "hobos/io/atomic_file.h"
+#include "hobos/io/image_file.h"
+#include "hobos/io/ply_writer.h"
+#include "hobos/io/trajectory_file.h"
+
+namespace hobos::mission {
+namespace {
+
+std::vector<std::pair<double, Transform>> asPairs(const std::vector<StampedPose>& poses) {
+  std::vector<std::pair<double, Transform>> out;
+  out.reserve(poses.size());
+  for (const StampedPose& p : poses) out.emplace_back(p.time_s, p.T_world_robot);
+  return out;
+}
+
+nlohmann::json toJson(const MapAccuracy& a) {
+  return {{"mesh_vertices", a.vertices},
+          {"mean_error_m", a.mean_error_m},
+          {"median_error_m", a.median_error_m},
+          {"seen_surface_samples", a.seen_points},
+          {"completeness", a.completeness}};
+}
+
+}  // namespace
+
+void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
+                     const SimMissionConfig& config) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir / "images");
+  nlohmann::json robots = nlohmann::json::array();
+  for (const RobotRun& run : result.robots) {
+    const fs::path robot_dir = dir / run.name;
+    fs::create_directories(robot_dir);
+    io::writePly(robot_dir / "map.ply", run.mesh);
+    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", asPairs(run.true_trajectory));
+    io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
+                           asPairs(run.estimated_trajectory));
+    robots.push_back({{"name", run.name},
+                      {"depth_frames", run.depth_frames},
+                      {"patches", run.map->privateMap().size()},
+                      {"finished_route", run.finished},
+                      {"collided", run.collided},
+                      {"map", toJson(run.accuracy)},
+                      {"trajectory",
+                       {{"length_m", run.trajectory.length_m},
+                        {"rmse_m", run.trajectory.rmse_m},
+                        {"final_error_m", run.trajectory.final_error_m},
+                        {"final_error_percent_of_length",
+                         run.trajectory.length_m > 0.0
+                             ? 100.0 * run.trajectory.final_error_m / run.trajectory.length_m
+                             : 0.0}}}});
+  }
+  io::writePly(dir / "map.ply", result.merged_mesh);
+  for (const SavedFrame& frame : result.saved) {
+    const std::string stem =
+        result.robots[std::size_t(frame.robot)].name + "_depth_" + std::to_string(frame.frame);
+    io::writeDepthPngMm(dir / "images" / (stem + "_mm.png"), frame.depth);
+    io::writeDepthPreviewPng(dir / "images" / (stem + ".png"), frame.depth,
+                             float(config.camera.max_range_m));
+  }
+  const nlohmann::json metrics = {
+      {"world", result.world},
+      {"route", config.route},
+      {"laps", config.laps},
+      {"robots", robots},
+      {"merged_map", toJson(result.merged_accuracy)},
+      {"mapped_with", config.map_with_true_poses ? "true poses" : "odometry"},
+      {"voxel_size_m", config.map.voxel_size_m},
+      {"truncation_m", config.map.integrator.truncation_m},
+      {"sim_time_s", result.sim_time_s},
+      {"wall_time_s", result.wall_time_s},
+      {"real_time_factor", result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0},
+  };
+  io::writeFileAtomically(dir / "metrics.json",
+                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+}
+
+}  // namespace hobos::mission
