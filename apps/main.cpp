@@ -268,9 +268,12 @@ int runSim(const SimOptions& o) {
         run.name.c_str(), run.depth_frames, run.trajectory.length_m, run.trajectory.final_error_m,
         run.accuracy.mean_error_m, 100.0 * run.accuracy.completeness,
         run.collided ? " (collided)" : "");
-  std::printf("simulated %.1f s in %.1f s wall time (%.1fx real time); wrote %s/metrics.json\n",
-              result.sim_time_s, result.wall_time_s,
-              result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0, o.out.c_str());
+  std::printf(
+      "simulated %.1f s in %.1f s wall time (%.1fx real time), metrics %.1f s; wrote "
+      "%s/metrics.json\n",
+      result.sim_time_s, result.wall_time_s,
+      result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0,
+      result.metrics_wall_s, o.out.c_str());
   return 0;
 }
 

@@ -26,3 +26,8 @@ if(Open3D_FOUND AND OpenMP_CXX_FOUND)
 else()
   message(STATUS "tsdf_vs_open3d: Open3D (or OpenMP) not found, building the HOBOS-only variant")
 endif()
+
+# sim_render: the simulator's depth rendering speed (carpark world, one thread).
+add_executable(sim_render sim_render.cpp)
+target_link_libraries(sim_render PRIVATE hobos::sim CLI11::CLI11)
+hobos_warnings(sim_render)

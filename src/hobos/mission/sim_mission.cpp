@@ -1,5 +1,7 @@
 #include "hobos/mission/sim_mission.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <unordered_set>
 
 #include "hobos/core/error.h"
+#include "hobos/io/world_file.h"
 #include "hobos/sim/mesh_distance.h"
 #include "hobos/sim/ray_caster.h"
 #include "hobos/sim/sim_clock.h"
@@ -21,11 +24,11 @@ Transform robotFromCamera() {
   return T;
 }
 
-std::uint64_t cellKey(const Vec3d& p, double cell_m) {
-  const auto c = [&](double v) {
-    return std::uint64_t(std::int64_t(std::floor(v / cell_m)) + (1 << 20)) & 0x1FFFFF;
-  };
-  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
+Vec3i cellOf(const Vec3d& p, double cell_m) { return (p / cell_m).array().floor().cast<int>(); }
+
+std::uint64_t cellKey(const Vec3i& cell) {
+  const auto c = [](int v) { return std::uint64_t(v + (1 << 20)) & 0x1FFFFF; };
+  return (c(cell.x()) << 42) | (c(cell.y()) << 21) | c(cell.z());
 }
 
 std::string describe(const Eigen::Vector2d& p) {
@@ -98,15 +101,19 @@ MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
   }
   // Completeness: seen surface samples with a mesh vertex within the threshold, found
   // through a hash of the vertices in cells of the threshold's size.
+  // Cells a little larger than the threshold, so that a vertex within it is in one of the
+  // 27 cells around the sample's whatever the rounding.
+  const double cell_m = threshold_m * 1.001;
   std::unordered_map<std::uint64_t, std::vector<Vec3f>> cells;
-  for (const Vec3f& v : mesh.vertices) cells[cellKey(v.cast<double>(), threshold_m)].push_back(v);
+  for (const Vec3f& v : mesh.vertices)
+    cells[cellKey(cellOf(v.cast<double>(), cell_m))].push_back(v);
   std::size_t near = 0;
   for (const Vec3d& p : seen_surface_world) {
     bool found = false;
     for (int dz = -1; dz <= 1 && !found; ++dz)
       for (int dy = -1; dy <= 1 && !found; ++dy)
         for (int dx = -1; dx <= 1 && !found; ++dx) {
-          const auto it = cells.find(cellKey(p + threshold_m * Vec3d(dx, dy, dz), threshold_m));
+          const auto it = cells.find(cellKey(cellOf(p, cell_m) + Vec3i(dx, dy, dz)));
           if (it == cells.end()) continue;
           for (const Vec3f& v : it->second)
             if ((v.cast<double>() - p).norm() <= threshold_m) found = true;
@@ -172,15 +179,23 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     robots.push_back(Robot{sim::DiffDriveRobot(body, start),
                            sim::DriftingOdometry(config.odometry, config.seed * 1000 + i, start),
                            RouteFollower(*route_it, config.laps, start, config.follower)});
-    if (!robots.back().body.footprintClear(start, caster))
-      throw InputError("robot '" + s.name + "' starts inside geometry");
+    if (const std::string problem =
+            io::robotStartProblem(caster, world.mesh, s, config.robot.footprint_radius_m);
+        !problem.empty())
+      throw InputError(problem);
     RobotRun run;
     run.name = s.name.empty() ? "robot" + std::to_string(i) : s.name;
     run.map = std::make_unique<manifold::ManifoldMap>(RobotId(i), config.map);
     result.robots.push_back(std::move(run));
   }
 
-  sim::DepthCameraConfig camera_config = config.camera;
+  std::vector<sim::DepthCamera> cameras;  // each robot's, with its own noise seed
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    sim::DepthCameraConfig camera_config = config.camera;
+    camera_config.seed = config.seed * 7919 + i;
+    cameras.emplace_back(camera_config);
+  }
+  std::vector<std::vector<SavedFrame>> saved(robots.size());
   const Transform T_robot_camera = robotFromCamera();
   sim::SimClock clock(sim::SimClockConfig{std::int64_t(std::llround(1e9 / config.control_hz))});
   sim::Rate depth_rate = clock.rate(config.depth_hz);
@@ -191,16 +206,13 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
 
   while (clock.now_s() < config.max_time_s) {
     bool all_done = true;
-    const bool depth_due = depth_rate.due(clock.tick());
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      Robot& robot = robots[i];
-      RobotRun& run = result.robots[i];
-      const double z = robot.body.config().floor_z_m;
-      run.true_trajectory.push_back({clock.now_s(), robot.body.T_world_base()});
-      run.estimated_trajectory.push_back({clock.now_s(), robot.odometry.T_world_robot(z)});
-      if (depth_due) {
-        camera_config.seed = config.seed * 7919 + i;
-        const sim::DepthCamera camera(camera_config);
+    // Sensing and mapping: each robot on its own, in parallel.
+    if (depth_rate.due(clock.tick()))
+      tbb::parallel_for(std::size_t{0}, robots.size(), [&](std::size_t i) {
+        Robot& robot = robots[i];
+        RobotRun& run = result.robots[i];
+        const double z = robot.body.config().floor_z_m;
+        const sim::DepthCamera& camera = cameras[i];
         const Transform T_world_camera =
             robot.body.T_world_mount(robot.body.config().camera_height_m) * T_robot_camera;
         const DepthImage depth =
@@ -213,22 +225,30 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
                       T_robot_camera;
         run.map->privateMap().integrate(manifold::DepthFrame{
             depth, camera.intrinsics(), T_world_camera_estimated, clock.now_s()});
-        // What the camera saw of the world, in 5 cm cells, for completeness.
+        // What the camera saw of the world (every 6th pixel), in cells of the completeness
+        // threshold.
         const PinholeIntrinsics& K = camera.intrinsics();
-        for (int v = 0; v < depth.height_px; v += 4)
-          for (int u = 0; u < depth.width_px; u += 4) {
+        for (int v = 0; v < depth.height_px; v += 6)
+          for (int u = 0; u < depth.width_px; u += 6) {
             const float d = depth.at(u, v);
             if (d <= 0.0f) continue;
             const Vec3d p =
                 T_world_camera * Vec3d((u - K.cx_px) / K.fx_px * d, (v - K.cy_px) / K.fy_px * d, d);
-            if (seen_cells[i].insert(cellKey(p, config.completeness_threshold_m)).second)
+            if (seen_cells[i].insert(cellKey(cellOf(p, config.completeness_threshold_m))).second)
               run.seen_surface_world.push_back(p);
           }
         if (std::find(config.saved_frames.begin(), config.saved_frames.end(), run.depth_frames) !=
             config.saved_frames.end())
-          result.saved.push_back({int(i), run.depth_frames, depth});
+          saved[i].push_back({int(i), run.depth_frames, depth});
         ++run.depth_frames;
-      }
+      });
+    // Motion, in robot order.
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      Robot& robot = robots[i];
+      RobotRun& run = result.robots[i];
+      const double z = robot.body.config().floor_z_m;
+      run.true_trajectory.push_back({clock.now_s(), robot.body.T_world_base()});
+      run.estimated_trajectory.push_back({clock.now_s(), robot.odometry.T_world_robot(z)});
       const auto command = robot.follower.command(robot.body.pose());
       if (!command || run.collided) {
         run.finished = !run.collided;
@@ -246,6 +266,10 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     if (all_done) break;
   }
   result.sim_time_s = clock.now_s();
+  const auto metrics_start = std::chrono::steady_clock::now();
+  result.wall_time_s = std::chrono::duration<double>(metrics_start - wall_start).count();
+  for (auto& frames : saved)
+    for (SavedFrame& frame : frames) result.saved.push_back(std::move(frame));
 
   std::vector<Vec3d> all_seen;
   for (RobotRun& run : result.robots) {
@@ -259,8 +283,8 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   }
   result.merged_accuracy =
       mapAccuracy(result.merged_mesh, world.mesh, all_seen, config.completeness_threshold_m);
-  result.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.metrics_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count();
   return result;
 }
 

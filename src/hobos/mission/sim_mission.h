@@ -81,7 +81,8 @@ struct SimMissionResult {
   std::vector<RobotRun> robots;
   std::vector<SavedFrame> saved;
   double sim_time_s = 0.0;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;     // the simulation loop: sensing, mapping, motion
+  double metrics_wall_s = 0.0;  // meshing and the metrics after it
   TriangleMesh merged_mesh;
   MapAccuracy merged_accuracy;
 };

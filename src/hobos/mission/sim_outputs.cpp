@@ -73,6 +73,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
       {"truncation_m", config.map.integrator.truncation_m},
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
+      {"metrics_wall_s", result.metrics_wall_s},
       {"real_time_factor", result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0},
   };
   io::writeFileAtomically(dir / "metrics.json",

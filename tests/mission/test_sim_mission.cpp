@@ -1,0 +1,121 @@
+// Simulated missions against ground truth: a small room with a pillar, one or two robots.
+#include "hobos/mission/sim_mission.h"
+
+#include <gtest/gtest.h>
+
+#include "hobos/core/error.h"
+#include "hobos/sim/mesh_shapes.h"
+
+namespace hobos::mission {
+namespace {
+
+sim::World smallRoom() {
+  sim::World world;
+  world.name = "small_room";
+  world.mesh = sim::boxMesh(Vec3d(0, 0, 0), Vec3d(8, 5, 2.5), "room", /*inward=*/true);
+  world.mesh.append(sim::boxMesh(Vec3d(3.8, 2.2, 0), Vec3d(4.4, 2.8, 2.5), "pillar"));
+  world.explore_box.extend(Vec3d(0, 0, 0));
+  world.explore_box.extend(Vec3d(8, 5, 2.5));
+  world.robot_starts = {{"r1", Vec3d(1.5, 1.2, 0), 0.0}, {"r2", Vec3d(6.5, 3.8, 0), M_PI}};
+  world.routes = {sim::Route{"loop",
+                             {Eigen::Vector2d(1.5, 1.2), Eigen::Vector2d(6.5, 1.2),
+                              Eigen::Vector2d(6.5, 3.8), Eigen::Vector2d(1.5, 3.8)},
+                             true}};
+  return world;
+}
+
+SimMissionConfig exactConfig() {
+  SimMissionConfig config;
+  config.camera.width_px = 160;
+  config.camera.height_px = 128;
+  config.camera.disparity_sigma_px = 0.0;  // exact depth
+  config.odometry = sim::OdometryConfig::exact();
+  config.map.integrator.truncation_m = 0.2f;
+  config.saved_frames = {3};
+  return config;
+}
+
+TEST(SimMission, ExactSensingMapsTheRoomOnItsSurfaces) {
+  const sim::World world = smallRoom();
+  const SimMissionResult result = runSimMission(world, exactConfig());
+  ASSERT_EQ(result.robots.size(), 1u);
+  const RobotRun& run = result.robots[0];
+  EXPECT_TRUE(run.finished);
+  EXPECT_FALSE(run.collided);
+  EXPECT_NEAR(run.trajectory.length_m, 2 * (5.0 + 2.6), 1.0);  // the loop, with its corners
+  EXPECT_LT(run.trajectory.rmse_m, 1e-6);                        // exact odometry
+  EXPECT_GT(run.depth_frames, 50);
+  EXPECT_GT(run.map->privateMap().size(), 1u);  // more than 3 m: several patches
+  EXPECT_LT(run.accuracy.mean_error_m, 0.01);
+  EXPECT_GT(run.accuracy.completeness, 0.9);
+  EXPECT_EQ(result.saved.size(), 1u);
+}
+
+TEST(SimMission, DriftingOdometryBendsTheMapAndIsMeasured) {
+  const sim::World world = smallRoom();
+  SimMissionConfig config = exactConfig();
+  config.odometry = sim::OdometryConfig{};
+  config.odometry.drift_percent = 5.0;
+  config.odometry.yaw_walk_deg_per_sqrt_m = 2.0;
+  const SimMissionResult drifting = runSimMission(world, config);
+  const SimMissionResult exact = runSimMission(world, exactConfig());
+  EXPECT_GT(drifting.robots[0].trajectory.rmse_m, 0.02);
+  EXPECT_GT(drifting.robots[0].accuracy.mean_error_m, exact.robots[0].accuracy.mean_error_m);
+}
+
+TEST(SimMission, SameSeedSameRunBitForBit) {
+  const sim::World world = smallRoom();
+  SimMissionConfig config = exactConfig();
+  config.robots = 2;
+  config.camera.disparity_sigma_px = 0.25;  // noise on
+  config.odometry = sim::OdometryConfig{};
+  const SimMissionResult a = runSimMission(world, config), b = runSimMission(world, config);
+  for (std::size_t r = 0; r < 2; ++r) {
+    ASSERT_EQ(a.robots[r].true_trajectory.size(), b.robots[r].true_trajectory.size());
+    for (std::size_t i = 0; i < a.robots[r].true_trajectory.size(); ++i) {
+      ASSERT_EQ(a.robots[r].true_trajectory[i].T_world_robot.matrix(),
+                b.robots[r].true_trajectory[i].T_world_robot.matrix());
+      ASSERT_EQ(a.robots[r].estimated_trajectory[i].T_world_robot.matrix(),
+                b.robots[r].estimated_trajectory[i].T_world_robot.matrix());
+    }
+  }
+  ASSERT_EQ(a.saved.size(), b.saved.size());
+  for (std::size_t i = 0; i < a.saved.size(); ++i)
+    EXPECT_EQ(a.saved[i].depth.depth_m, b.saved[i].depth.depth_m);
+}
+
+TEST(SimMission, RouteThroughAWallOrARobotInsideGeometryIsRefused) {
+  sim::World world = smallRoom();
+  world.routes[0].waypoints_world[1] = Eigen::Vector2d(6.5, 2.5);  // leg 1 now hits the pillar
+  try {
+    (void)runSimMission(world, exactConfig());
+    FAIL() << "accepted a route through the pillar";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("segment 1"), std::string::npos) << message;
+    EXPECT_NE(message.find("pillar"), std::string::npos) << message;
+  }
+  world = smallRoom();
+  world.robot_starts[0].position_world = Vec3d(4.1, 2.5, 0.0);  // inside the pillar
+  EXPECT_THROW((void)runSimMission(world, exactConfig()), InputError);
+  SimMissionConfig config = exactConfig();
+  config.route = "figure_eight";
+  EXPECT_THROW((void)runSimMission(smallRoom(), config), InputError);
+}
+
+TEST(MapAccuracy, MatchesAKnownOffsetAndCoverage) {
+  sim::WorldMesh plane = sim::boxMesh(Vec3d(0, 0, -1), Vec3d(4, 4, 0), "slab");
+  TriangleMesh mesh;  // vertices 2 cm above the slab's top face, over half of it
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 40; ++j) mesh.vertices.emplace_back(0.5 + 0.05 * i, 0.5 + 0.05 * j, 0.02f);
+  std::vector<Vec3d> seen;  // the top face seen over twice that area
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) seen.emplace_back(0.5 + 0.05 * i, 0.5 + 0.05 * j, 0.0);
+  const MapAccuracy a = mapAccuracy(mesh, plane, seen, 0.05);
+  EXPECT_NEAR(a.mean_error_m, 0.02, 1e-6);
+  EXPECT_NEAR(a.median_error_m, 0.02, 1e-6);
+  EXPECT_NEAR(a.completeness, 0.5, 1e-9);  // the next column is 5.4 cm from the nearest vertex
+}
+
+}  // namespace
+}  // namespace hobos::mission
