@@ -1,9 +1,9 @@
 #include "hobos/sim/mesh_distance.h"
 
-#include <embree3/rtcore.h>
-
 #include <limits>
 #include <stdexcept>
+
+#include "hobos/sim/embree_scene.h"
 
 namespace hobos::sim {
 
@@ -29,14 +29,8 @@ Vec3d closestPointOnTriangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, con
 }
 
 struct MeshDistance::Impl {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  std::vector<Vec3f> vertices;
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
-  }
+  explicit Impl(const WorldMesh& mesh) : embree(mesh) {}
+  EmbreeScene embree;
 };
 
 namespace {
@@ -65,26 +59,7 @@ bool closestPointCallback(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
-MeshDistance::MeshDistance(const WorldMesh& mesh) : impl_(std::make_unique<Impl>()) {
-  impl_->vertices = mesh.vertices;
-  impl_->vertices.reserve(impl_->vertices.size() + 1);  // Embree reads 16 bytes per vertex
-  impl_->triangles = mesh.triangles;
-  impl_->device = rtcNewDevice("threads=1");
-  if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
-  impl_->scene = rtcNewScene(impl_->device);
-  if (!impl_->triangles.empty()) {
-    RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                               impl_->vertices.data(), 0, sizeof(Vec3f), impl_->vertices.size());
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                               impl_->triangles.data(), 0, sizeof(std::array<std::uint32_t, 3>),
-                               impl_->triangles.size());
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(impl_->scene, geometry);
-    rtcReleaseGeometry(geometry);
-  }
-  rtcCommitScene(impl_->scene);
-}
+MeshDistance::MeshDistance(const WorldMesh& mesh) : impl_(std::make_unique<Impl>(mesh)) {}
 
 MeshDistance::~MeshDistance() = default;
 MeshDistance::MeshDistance(MeshDistance&&) noexcept = default;
@@ -99,8 +74,9 @@ std::optional<ClosestPoint> MeshDistance::closest(const Vec3d& p_world, double m
   query.radius = float(std::min<double>(max_m, std::numeric_limits<float>::max()));
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
-  QueryState state{this, &impl_->vertices, &impl_->triangles, p_world, std::nullopt};
-  rtcPointQuery(impl_->scene, &query, &context, closestPointCallback, &state);
+  QueryState state{this, &impl_->embree.vertices(), &impl_->embree.triangles(), p_world,
+                   std::nullopt};
+  rtcPointQuery(impl_->embree.scene(), &query, &context, closestPointCallback, &state);
   return state.best;
 }
 

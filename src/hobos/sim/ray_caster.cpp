@@ -1,7 +1,5 @@
 #include "hobos/sim/ray_caster.h"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -9,47 +7,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "hobos/sim/embree_scene.h"
+
 namespace hobos::sim {
 
 struct RayCaster::Impl {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  std::vector<Vec3f> vertices;
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<std::uint32_t> surface_ids;  // one per triangle
-
-  ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
+  explicit Impl(const WorldMesh& mesh) : embree(mesh), surface_ids(mesh.surface_ids) {
+    surface_ids.resize(mesh.triangles.size(), 0);
   }
+  EmbreeScene embree;
+  std::vector<std::uint32_t> surface_ids;  // one per triangle
 };
 
-RayCaster::RayCaster(const WorldMesh& mesh) : impl_(std::make_unique<Impl>()) {
-  impl_->vertices = mesh.vertices;
-  impl_->triangles = mesh.triangles;
-  impl_->surface_ids = mesh.surface_ids;
-  impl_->surface_ids.resize(impl_->triangles.size(), 0);
-  // Embree reads vertex buffers 16 bytes at a time: pad so the last vertex is safe.
-  impl_->vertices.reserve(impl_->vertices.size() + 1);
-  impl_->device = rtcNewDevice("threads=1");
-  if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
-  impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-  if (!impl_->triangles.empty()) {
-    RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                               impl_->vertices.data(), 0, sizeof(Vec3f), impl_->vertices.size());
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                               impl_->triangles.data(), 0, sizeof(std::array<std::uint32_t, 3>),
-                               impl_->triangles.size());
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(impl_->scene, geometry);
-    rtcReleaseGeometry(geometry);
-  }
-  rtcCommitScene(impl_->scene);
-  if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE)
-    throw std::runtime_error("Embree: cannot build the scene");
-}
+RayCaster::RayCaster(const WorldMesh& mesh) : impl_(std::make_unique<Impl>(mesh)) {}
 
 RayCaster::~RayCaster() = default;
 RayCaster::RayCaster(RayCaster&&) noexcept = default;
@@ -70,7 +40,7 @@ std::optional<RayHit> RayCaster::castRay(const Vec3d& origin, const Vec3d& direc
   query.ray.tfar = float(std::min<double>(max_m, std::numeric_limits<float>::max()));
   query.ray.mask = 0xFFFFFFFFu;
   query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &query);
+  rtcIntersect1(impl_->embree.scene(), &context, &query);
   if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   RayHit hit;
   hit.distance_m = query.ray.tfar;
@@ -97,7 +67,7 @@ bool RayCaster::occluded(const Vec3d& a, const Vec3d& b) const {
   ray.tnear = 0.0f;
   ray.tfar = float(length);
   ray.mask = 0xFFFFFFFFu;
-  rtcOccluded1(impl_->scene, &context, &ray);
+  rtcOccluded1(impl_->embree.scene(), &context, &ray);
   return ray.tfar < 0.0f;  // Embree sets tfar to -inf when the ray is blocked
 }
 
@@ -148,7 +118,7 @@ void RayCaster::castRays(std::span<const BatchRay> rays, std::span<BatchHit> hit
       valid[i] = i < count ? -1 : 0;  // lanes past the end are masked out
       packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect16(valid, impl_->scene, &context, &packet);
+    rtcIntersect16(valid, impl_->embree.scene(), &context, &packet);
     for (std::size_t i = 0; i < count; ++i) {
       BatchHit& hit = hits[first + i];
       if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
