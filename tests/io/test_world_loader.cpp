@@ -353,6 +353,27 @@ objects: [{name: red_box, position: [5, 3, 0.5], size: [0.2, 0.3, 0.4]}]
   EXPECT_EQ(defaults.robot_starts.size(), sim::generateMaze(1).robot_starts.size());
 }
 
+TEST_F(WorldLoaderTest, RoutesFromTheFileAddToAndReplaceTheGenerators) {
+  const fs::path file = write("routes.yaml", R"(world: carpark
+routes:
+  - {name: loop, waypoints: [[3, 7], [18, 7], [18, 8], [3, 8]]}
+  - {name: dash, waypoints: [[3, 7.5], [18, 7.5]], closed: false}
+)");
+  const sim::World world = loadWorldFile(file);
+  ASSERT_EQ(world.routes.size(), 2u);  // the generator's loop, replaced, and the new one
+  EXPECT_EQ(world.routes[0].name, "loop");
+  EXPECT_EQ(world.routes[0].waypoints_world.front(), Eigen::Vector2d(3, 7));
+  EXPECT_TRUE(world.routes[0].closed);
+  EXPECT_EQ(world.routes[1].name, "dash");
+  EXPECT_FALSE(world.routes[1].closed);
+
+  const fs::path short_route =
+      write("short.yaml", "world: carpark\nroutes:\n  - {name: r, waypoints: [[1, 1]]}\n");
+  const std::string message = errorOf([&] { (void)loadWorldFile(short_route); });
+  EXPECT_NE(message.find("short.yaml:3"), std::string::npos) << message;
+  EXPECT_NE(message.find("at least 2 waypoints"), std::string::npos) << message;
+}
+
 TEST_F(WorldLoaderTest, UnknownKeysAreRefusedWithLineAndColumn) {
   const fs::path file = write("typo.yaml", "world: carpark\nseed: 3\nrobot_raduis: 0.3\n");
   std::string message = errorOf([&] { (void)loadWorldFile(file); });

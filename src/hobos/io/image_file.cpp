@@ -40,4 +40,14 @@ void writeDepthPreviewPng(const std::filesystem::path& path, const DepthImage& d
   writePng(path, grey);
 }
 
+void writeColorPng(const std::filesystem::path& path, const sim::ColorImage& image) {
+  cv::Mat bgr(image.height_px, image.width_px, CV_8UC3);
+  for (int v = 0; v < image.height_px; ++v)
+    for (int u = 0; u < image.width_px; ++u) {
+      const std::uint8_t* rgb = &image.rgb[(std::size_t(v) * image.width_px + u) * 3];
+      bgr.at<cv::Vec3b>(v, u) = cv::Vec3b(rgb[2], rgb[1], rgb[0]);
+    }
+  writePng(path, bgr);
+}
+
 }  // namespace hobos::io

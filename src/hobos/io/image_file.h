@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "hobos/core/camera.h"
+#include "hobos/sim/color_camera.h"
 
 namespace hobos::io {
 
@@ -12,5 +13,8 @@ void writeDepthPngMm(const std::filesystem::path& path, const DepthImage& depth)
 // 8-bit grey PNG for looking at: near is bright, no measurement is black.
 void writeDepthPreviewPng(const std::filesystem::path& path, const DepthImage& depth,
                           float max_depth_m);
+
+// 8-bit RGB PNG of a simulated colour camera image.
+void writeColorPng(const std::filesystem::path& path, const sim::ColorImage& image);
 
 }  // namespace hobos::io

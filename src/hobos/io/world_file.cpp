@@ -134,6 +134,38 @@ std::vector<sim::RobotStart> readRobots(const Reader& in, const YAML::Node& list
   return robots;
 }
 
+// routes: [{name: loop, waypoints: [[x, y], ...], closed: true}]
+std::vector<sim::Route> readRoutes(const Reader& in, const YAML::Node& list) {
+  if (!list.IsSequence()) in.fail(list, "routes must be a list");
+  std::vector<sim::Route> routes;
+  std::set<std::string> names;
+  for (const YAML::Node& entry : list) {
+    in.checkKeys(entry, "a route", {"name", "waypoints", "closed"});
+    if (!entry["name"]) in.fail(entry, "a route lacks its name");
+    sim::Route route;
+    route.name = in.text(entry["name"], "route name");
+    if (!names.insert(route.name).second)
+      in.fail(entry["name"], "route name '" + route.name + "' used twice");
+    const std::string what = "route '" + route.name + "'";
+    const YAML::Node waypoints = entry["waypoints"];
+    if (!waypoints || !waypoints.IsSequence() || waypoints.size() < 2)
+      in.fail(waypoints ? waypoints : entry, what + " needs a list of at least 2 waypoints");
+    for (const YAML::Node& w : waypoints) {
+      const Vec3d p = in.point(w, what + " waypoint", 2);
+      route.waypoints_world.emplace_back(p.x(), p.y());
+    }
+    if (entry["closed"]) {
+      try {
+        route.closed = entry["closed"].as<bool>();
+      } catch (const YAML::Exception&) {
+        in.fail(entry["closed"], what + " closed must be true or false");
+      }
+    }
+    routes.push_back(route);
+  }
+  return routes;
+}
+
 std::vector<sim::ObjectToFind> readObjects(const Reader& in, const YAML::Node& list) {
   if (!list.IsSequence()) in.fail(list, "objects must be a list");
   std::vector<sim::ObjectToFind> objects;
@@ -239,7 +271,7 @@ sim::World loadWorldFile(const fs::path& path) {
   in.checkKeys(root, "the world file",
                {"name", "world", "seed", "mesh", "scale", "y_up", "gazebo_model", "gazebo_world",
                 "gazebo_geometry", "model_paths", "apply_collada_up_axis", "explore_box",
-                "robot_radius", "robots", "objects"});
+                "robot_radius", "robots", "objects", "routes"});
 
   const std::vector<std::string> sources = {"world", "mesh", "gazebo_model", "gazebo_world"};
   std::string source;
@@ -313,6 +345,15 @@ sim::World loadWorldFile(const fs::path& path) {
   if (root["name"]) world.name = in.text(root["name"], "name");
   if (root["explore_box"]) world.explore_box = readBox(in, root["explore_box"]);
   if (root["objects"]) world.objects = readObjects(in, root["objects"]);
+  if (root["routes"])  // a route of the file replaces the generator's of the same name
+    for (sim::Route& route : readRoutes(in, root["routes"])) {
+      const auto same = std::find_if(world.routes.begin(), world.routes.end(),
+                                     [&](const sim::Route& r) { return r.name == route.name; });
+      if (same != world.routes.end())
+        *same = std::move(route);
+      else
+        world.routes.push_back(std::move(route));
+    }
   if (root["robots"])
     world.robot_starts = readRobots(in, root["robots"]);
   else if (world.robot_starts.empty())

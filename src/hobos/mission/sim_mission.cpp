@@ -196,6 +196,7 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     cameras.emplace_back(camera_config);
   }
   std::vector<std::vector<SavedFrame>> saved(robots.size());
+  const sim::ColorCamera color_camera(sim::ColorCameraConfig{});
   const Transform T_robot_camera = robotFromCamera();
   sim::SimClock clock(sim::SimClockConfig{std::int64_t(std::llround(1e9 / config.control_hz))});
   sim::Rate depth_rate = clock.rate(config.depth_hz);
@@ -239,7 +240,8 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
           }
         if (std::find(config.saved_frames.begin(), config.saved_frames.end(), run.depth_frames) !=
             config.saved_frames.end())
-          saved[i].push_back({int(i), run.depth_frames, depth});
+          saved[i].push_back({int(i), run.depth_frames, depth,
+                              color_camera.render(caster, T_world_camera, std::uint64_t(i))});
         ++run.depth_frames;
       });
     // Motion, in robot order.

@@ -11,6 +11,7 @@
 #include "hobos/core/mesh.h"
 #include "hobos/manifold/manifold_map.h"
 #include "hobos/mission/route_follower.h"
+#include "hobos/sim/color_camera.h"
 #include "hobos/sim/depth_camera.h"
 #include "hobos/sim/diff_drive.h"
 #include "hobos/sim/odometry.h"
@@ -61,6 +62,7 @@ struct SavedFrame {
   int robot = 0;
   int frame = 0;
   DepthImage depth;
+  sim::ColorImage color;  // the robot's monocular camera at the same pose
 };
 
 struct RobotRun {

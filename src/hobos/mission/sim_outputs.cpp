@@ -61,6 +61,10 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
     io::writeDepthPngMm(dir / "images" / (stem + "_mm.png"), frame.depth);
     io::writeDepthPreviewPng(dir / "images" / (stem + ".png"), frame.depth,
                              float(config.camera.max_range_m));
+    io::writeColorPng(dir / "images" /
+                          (result.robots[std::size_t(frame.robot)].name + "_color_" +
+                           std::to_string(frame.frame) + ".png"),
+                      frame.color);
   }
   const nlohmann::json metrics = {
       {"world", result.world},
