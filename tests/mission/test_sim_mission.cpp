@@ -1,9 +1,8 @@
 // Simulated missions against ground truth: a small room with a pillar, one or two robots.
-#include "hobos/mission/sim_mission.h"
-
 #include <gtest/gtest.h>
 
 #include "hobos/core/error.h"
+#include "hobos/mission/sim_mission.h"
 #include "hobos/sim/mesh_shapes.h"
 
 namespace hobos::mission {
@@ -43,12 +42,25 @@ TEST(SimMission, ExactSensingMapsTheRoomOnItsSurfaces) {
   EXPECT_TRUE(run.finished);
   EXPECT_FALSE(run.collided);
   EXPECT_NEAR(run.trajectory.length_m, 2 * (5.0 + 2.6), 1.0);  // the loop, with its corners
-  EXPECT_LT(run.trajectory.rmse_m, 1e-6);                        // exact odometry
+  EXPECT_LT(run.trajectory.rmse_m, 1e-6);                      // exact odometry
   EXPECT_GT(run.depth_frames, 50);
   EXPECT_GT(run.map->privateMap().size(), 1u);  // more than 3 m: several patches
   EXPECT_LT(run.accuracy.mean_error_m, 0.01);
   EXPECT_GT(run.accuracy.completeness, 0.9);
   EXPECT_EQ(result.saved.size(), 1u);
+}
+
+TEST(SimMission, ObjectsToFindAreSeenAndMapped) {
+  sim::World world = smallRoom();
+  world.objects = {{"crate", Vec3d(4.0, 0.45, 0.2), Vec3d(0.4, 0.3, 0.4), 0.3}};
+  const SimMissionResult result = runSimMission(world, exactConfig());
+  // Mesh vertices on the crate: within its box grown by 2 cm, above the floor.
+  std::size_t on_crate = 0;
+  for (const Vec3f& v : result.robots[0].mesh.vertices)
+    on_crate +=
+        std::abs(v.x() - 4.0) < 0.3 && std::abs(v.y() - 0.45) < 0.3 && v.z() > 0.05 && v.z() < 0.42;
+  EXPECT_GT(on_crate, 20u);
+  EXPECT_LT(result.robots[0].accuracy.mean_error_m, 0.01);  // against the world with the crate
 }
 
 TEST(SimMission, DriftingOdometryBendsTheMapAndIsMeasured) {

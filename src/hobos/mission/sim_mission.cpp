@@ -160,8 +160,9 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
                      " robot starts, " + std::to_string(config.robots) + " robots asked for");
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const sim::RayCaster caster(world.mesh);
-  checkRoute(*route_it, config.robot, caster, world.mesh);
+  const sim::WorldMesh seen_world = sim::meshWithObjects(world);  // with the objects to find
+  const sim::RayCaster caster(seen_world);
+  checkRoute(*route_it, config.robot, caster, seen_world);
 
   struct Robot {
     sim::DiffDriveRobot body;
@@ -180,7 +181,7 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
                            sim::DriftingOdometry(config.odometry, config.seed * 1000 + i, start),
                            RouteFollower(*route_it, config.laps, start, config.follower)});
     if (const std::string problem =
-            io::robotStartProblem(caster, world.mesh, s, config.robot.footprint_radius_m);
+            io::robotStartProblem(caster, seen_world, s, config.robot.footprint_radius_m);
         !problem.empty())
       throw InputError(problem);
     RobotRun run;
@@ -279,12 +280,12 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     run.mesh = run.map->mesh();
     run.trajectory = trajectoryError(run.true_trajectory, run.estimated_trajectory);
     run.accuracy =
-        mapAccuracy(run.mesh, world.mesh, run.seen_surface_world, config.completeness_threshold_m);
+        mapAccuracy(run.mesh, seen_world, run.seen_surface_world, config.completeness_threshold_m);
     manifold::appendMesh(result.merged_mesh, run.mesh);
     all_seen.insert(all_seen.end(), run.seen_surface_world.begin(), run.seen_surface_world.end());
   }
   result.merged_accuracy =
-      mapAccuracy(result.merged_mesh, world.mesh, all_seen, config.completeness_threshold_m);
+      mapAccuracy(result.merged_mesh, seen_world, all_seen, config.completeness_threshold_m);
   result.metrics_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count();
   return result;

@@ -45,4 +45,8 @@ struct World {
   std::vector<Route> routes;  // named routes the world offers (e.g. "loop")
 };
 
+// The world's mesh with the objects to find added as boxes (each its own surface, so each
+// gets its own texture): what the robots' sensors see.
+[[nodiscard]] WorldMesh meshWithObjects(const World& world);
+
 }  // namespace hobos::sim
