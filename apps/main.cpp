@@ -204,6 +204,7 @@ struct SimOptions {
   double drift_percent = 1.0;
   float voxel_m = 0.05f;
   float truncation_m = 0.5f;
+  std::vector<int> save_frames = {10};
   fs::path out = "hobos-sim";
 };
 
@@ -236,6 +237,10 @@ void addSimCommand(CLI::App& app, SimOptions& o) {
   sim->add_option("--truncation", o.truncation_m, "Truncation distance d_max in metres")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sim->add_option("--save-frames", o.save_frames,
+                  "Depth frame numbers whose depth and colour images are written as PNG")
+      ->delimiter(',')
+      ->capture_default_str();
   sim->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -250,6 +255,7 @@ int runSim(const SimOptions& o) {
   config.laps = o.laps;
   config.seed = o.seed;
   config.map_with_true_poses = o.true_poses;
+  config.saved_frames = o.save_frames;
   config.odometry.drift_percent = o.drift_percent;
   config.map.voxel_size_m = o.voxel_m;
   config.map.integrator.truncation_m = o.truncation_m;
@@ -272,8 +278,8 @@ int runSim(const SimOptions& o) {
       "simulated %.1f s in %.1f s wall time (%.1fx real time), metrics %.1f s; wrote "
       "%s/metrics.json\n",
       result.sim_time_s, result.wall_time_s,
-      result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0,
-      result.metrics_wall_s, o.out.c_str());
+      result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0, result.metrics_wall_s,
+      o.out.c_str());
   return 0;
 }
 
