@@ -7,18 +7,13 @@
 #include "hobos/io/atomic_file.h"
 #include "hobos/io/map_file.h"
 #include "support/scenes.h"
+#include "support/temp_folder.h"
 
 namespace hobos::io {
 namespace {
 namespace fs = std::filesystem;
 
 struct MapFile : ::testing::Test {
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("hobos_map_test_" + std::to_string(std::random_device{}()));
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-
   // Private patches (the last one active) and one public patch from another robot.
   manifold::ManifoldMap makeMap() {
     manifold::PrivateMapConfig config;
@@ -35,7 +30,8 @@ struct MapFile : ::testing::Test {
     map.publicMap().apply(manifold::makePatchUpdate(*other.privateMap().find({9, 0}), 0));
     return map;
   }
-  fs::path dir;
+  test::TempFolder temp{"hobos_map"};
+  const fs::path& dir = temp.path();
 };
 
 void expectSameMaps(const manifold::ManifoldMap& a, const manifold::ManifoldMap& b) {

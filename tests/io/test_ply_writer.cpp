@@ -13,25 +13,18 @@
 
 #include "hobos/core/error.h"
 #include "hobos/io/ply_writer.h"
+#include "support/temp_folder.h"
 
 namespace hobos::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder per test, removed afterwards.
+// A fresh folder per test (folder_), removed afterwards.
 class PlyTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() /
-              ("hobos_ply_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
-  fs::path folder_;
+  test::TempFolder temp_{"hobos_ply"};
+  const fs::path& folder_ = temp_.path();
 };
 
 TriangleMesh randomMesh(bool normals, bool colors, std::uint32_t seed = 7) {

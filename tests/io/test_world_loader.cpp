@@ -11,24 +11,16 @@
 #include "hobos/io/world_file.h"
 #include "hobos/io/world_loader.h"
 #include "hobos/sim/world_generators.h"
+#include "support/temp_folder.h"
 
 namespace hobos::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder per test, removed afterwards.
+// A fresh folder per test (folder_), removed afterwards.
 class WorldLoaderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() /
-              ("hobos_worlds_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
   fs::path write(const fs::path& relative, const std::string& text) const {
     const fs::path path = folder_ / relative;
     fs::create_directories(path.parent_path());
@@ -48,7 +40,8 @@ class WorldLoaderTest : public ::testing::Test {
     return "";
   }
 
-  fs::path folder_;
+  test::TempFolder temp_{"hobos_worlds"};
+  const fs::path& folder_ = temp_.path();
 };
 
 // One triangle with corners 100, 200 and 300 units along x, y and z.

@@ -12,14 +12,15 @@
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/sim/demo_world.h"
+#include "support/temp_folder.h"
 
 namespace hobos::mission {
 namespace {
 namespace fs = std::filesystem;
 
 TEST(MapJob, DemoRoomMappedOnTheTruthAndWrittenOut) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hobos_map_job_" + std::to_string(std::random_device{}()));
+  const test::TempFolder temp("hobos_map_job");
+  const fs::path& dir = temp.path();
   const fs::path dataset = dir / "dataset";
   fs::create_directories(dataset);
   const sim::AnalyticScene scene = sim::demoRoom();
@@ -68,7 +69,6 @@ TEST(MapJob, DemoRoomMappedOnTheTruthAndWrittenOut) {
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir / "out" / "patches"))
     ++patch_files;
   EXPECT_EQ(patch_files, result.patches);
-  fs::remove_all(dir);
 }
 
 }  // namespace
