@@ -13,6 +13,11 @@ endif()
 
 option(HOBOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HOBOS_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(HOBOS_TSAN "Build with ThreadSanitizer (-fsanitize=thread)" OFF)
+if(HOBOS_TSAN)
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

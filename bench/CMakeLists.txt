@@ -31,3 +31,13 @@ endif()
 add_executable(sim_render sim_render.cpp)
 target_link_libraries(sim_render PRIVATE hobos::sim CLI11::CLI11)
 hobos_warnings(sim_render)
+
+# grid_planner_bench: D* Lite and D* incremental repair vs planning from scratch (and A*).
+add_executable(grid_planner_bench grid_planner_bench.cpp)
+target_link_libraries(grid_planner_bench PRIVATE hobos::plan CLI11::CLI11)
+hobos_warnings(grid_planner_bench)
+
+# query_bench: Eq. (4) collision check and closest-obstacle query speed on a carpark map.
+add_executable(query_bench query_bench.cpp)
+target_link_libraries(query_bench PRIVATE hobos::query hobos::sim CLI11::CLI11)
+hobos_warnings(query_bench)
