@@ -41,3 +41,8 @@ hobos_warnings(grid_planner_bench)
 add_executable(query_bench query_bench.cpp)
 target_link_libraries(query_bench PRIVATE hobos::query hobos::sim CLI11::CLI11)
 hobos_warnings(query_bench)
+
+# lazy_prm_bench: one-to-many Lazy-PRM* in the carpark against the paper's time budget.
+add_executable(lazy_prm_bench lazy_prm_bench.cpp)
+target_link_libraries(lazy_prm_bench PRIVATE hobos::plan hobos::sim CLI11::CLI11)
+hobos_warnings(lazy_prm_bench)
