@@ -124,16 +124,9 @@ bool DStar::plan(Cell start, Cell goal) {
 void DStar::updateCell(const CellChange& change) {
   std::vector<Cell> changed;
   if (!map_.set(change.cell, change.state, change.cost, &changed) || !planned_) return;
-  // MODIFY-COST for every arc that can change (both ends in the 3x3 block around a changed
-  // cell): the costs are read from the map, so putting its closed ends back on OPEN suffices.
-  for (const Cell& c : changed) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int i = map_.index({c.x + dx, c.y + dy});
-        if (i >= 0) modifyCost(i);
-      }
-    }
-  }
+  // MODIFY-COST for every arc that can change: the costs are read from the map, so putting
+  // its closed ends back on OPEN suffices.
+  map_.forEachArcEndAround(changed, [&](int i) { modifyCost(i); });
   // A goal that was an obstacle at plan() time was never seeded.
   const size_t gi = static_cast<size_t>(goal_index_);
   if (tag_[gi] == Tag::kNew && map_.traversable(goal_)) insert(goal_index_, 0.0);

@@ -82,18 +82,11 @@ bool DStarLite::plan(Cell start, Cell goal) {
 void DStarLite::updateCell(const CellChange& change) {
   std::vector<Cell> changed;
   if (!map_.set(change.cell, change.state, change.cost, &changed) || !planned_) return;
-  // Every arc whose cost can change has both ends in the 3x3 block around a changed cell.
-  for (const Cell& c : changed) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int i = map_.index({c.x + dx, c.y + dy});
-        if (i >= 0 && pending_stamp_[static_cast<size_t>(i)] != stamp_) {
-          pending_stamp_[static_cast<size_t>(i)] = stamp_;
-          pending_.push_back(i);
-        }
-      }
-    }
-  }
+  map_.forEachArcEndAround(changed, [&](int i) {
+    if (pending_stamp_[static_cast<size_t>(i)] == stamp_) return;
+    pending_stamp_[static_cast<size_t>(i)] = stamp_;
+    pending_.push_back(i);
+  });
 }
 
 bool DStarLite::replan() {

@@ -54,6 +54,15 @@ class GridMap {
   [[nodiscard]] int index(Cell c) const { return inBounds(c) ? c.y * width_ + c.x : -1; }
   // Cell of an index in [0, size()).
   [[nodiscard]] Cell cell(int index) const { return {index % width_, index / width_}; }
+  // Calls f(index) for every in-range cell of the 3x3 blocks around the given cells: the
+  // ends of every arc whose cost a change of those cells can alter.
+  template <typename F>
+  void forEachArcEndAround(const std::vector<Cell>& changed, F&& f) const {
+    for (const Cell& c : changed)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (const int i = index({c.x + dx, c.y + dy}); i >= 0) f(i);
+  }
 
   // Metric placement: cell (0, 0) covers [origin, origin + resolution) on both axes.
   void setGeometry(double resolution_m, double origin_x_m, double origin_y_m);
