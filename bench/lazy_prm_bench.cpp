@@ -1,7 +1,8 @@
-// One-to-many Lazy-PRM* in the carpark (paper 000, Algorithm 2): from a robot's start to
-// many goals with one roadmap, against the paper's budget of 1 s for the first goal and
-// 1 ms for each further one. Validity: a 10 cm floor-plan grid of the world's ground truth
-// at the robot's heights, obstacles grown by the robot's radius.
+// One-to-many planning in the carpark (paper 000, Algorithm 2): from a robot's start to many
+// goals, against the paper's budget of 1 s for the first goal and 1 ms for each further one,
+// for every PathPlanner: HOBOS's Lazy-PRM*, OMPL's LazyPRMstar, and grid A* (10 cm) as the
+// baseline. Validity: a 10 cm floor-plan grid of the world's ground truth at the robot's
+// heights, obstacles grown by the robot's radius. Lengths are compared with grid A*'s.
 //
 //   build/release/bench/lazy_prm_bench [--goals 200] [--seed 1]
 
@@ -12,7 +13,9 @@
 #include <cstdio>
 #include <random>
 
-#include "hobos/plan/lazy_prm_multi.h"
+#include "hobos/plan/grid_path_planner.h"
+#include "hobos/plan/lazy_prm_star.h"
+#include "hobos/plan/ompl_lazy_prm.h"
 #include "hobos/sim/occupancy_truth.h"
 #include "hobos/sim/world_generators.h"
 
@@ -59,7 +62,8 @@ int main(int argc, char** argv) {
   plan::LazyPrmConfig config;
   config.bounds_min_m = Vec3d(world.mesh.bounds().min.x(), world.mesh.bounds().min.y(), 0.0);
   config.bounds_max_m = Vec3d(world.mesh.bounds().max.x(), world.mesh.bounds().max.y(), 2.0);
-  plan::LazyPrmMulti planner(config, valid);
+  config.seed = seed;
+  config.simplify = false;  // the agent shortens only the chosen path
   const Vec3d start(world.robot_starts.front().position_world.x(),
                     world.robot_starts.front().position_world.y(), config.plane_height_m);
   std::mt19937_64 rng(seed);
@@ -70,21 +74,47 @@ int main(int argc, char** argv) {
     const Vec3d g(ux(rng), uy(rng), config.plane_height_m);
     if (valid(g)) goals.push_back(g);
   }
-  const plan::MultiGoalResult result = planner.planToGoals(start, goals, plan::PlanBudget{});
-  std::vector<double> later_ms;
-  int reachable = 0;
-  for (std::size_t i = 0; i < result.goals.size(); ++i) {
-    reachable += result.goals[i].reachable;
-    if (i > 0) later_ms.push_back(1000.0 * result.goals[i].solve_time_s);
+
+  plan::GridPathPlannerConfig grid_config;
+  grid_config.space = config;
+  grid_config.resolution_m = cell;
+  std::vector<std::unique_ptr<plan::PathPlanner>> planners;
+  planners.push_back(std::make_unique<plan::LazyPrmStar>(config, valid));
+  planners.push_back(std::make_unique<plan::OmplLazyPrm>(config, valid));
+  planners.push_back(std::make_unique<plan::GridPathPlanner>(grid_config, valid));
+  std::vector<plan::MultiGoalResult> results;
+  for (const auto& planner : planners) {
+    results.push_back(planner->planToGoals(start, goals, plan::PlanBudget{}));
   }
-  std::sort(later_ms.begin(), later_ms.end());
-  std::printf(
-      "carpark seed %llu: %d goals, %d reachable; first goal %.3f s (roadmap %zu vertices); "
-      "further goals median %.2f ms, p90 %.2f ms, max %.2f ms; total %.2f s\n",
-      static_cast<unsigned long long>(seed), goal_count, reachable,
-      result.goals.empty() ? 0.0 : result.goals[0].solve_time_s, planner.roadmapVertexCount(),
-      later_ms.empty() ? 0.0 : later_ms[later_ms.size() / 2],
-      later_ms.empty() ? 0.0 : later_ms[later_ms.size() * 9 / 10],
-      later_ms.empty() ? 0.0 : later_ms.back(), result.total_time_s);
+  const plan::MultiGoalResult& reference = results.back();  // grid A*
+  std::printf("carpark seed %llu, %d goals from (%.2f, %.2f):\n",
+              static_cast<unsigned long long>(seed), goal_count, start.x(), start.y());
+  for (std::size_t p = 0; p < planners.size(); ++p) {
+    const plan::MultiGoalResult& result = results[p];
+    std::vector<double> later_ms, ratios;
+    int reachable = 0, over_budget = 0;
+    for (std::size_t i = 0; i < result.goals.size(); ++i) {
+      const plan::GoalResult& g = result.goals[i];
+      reachable += g.reachable;
+      if (i > 0) {
+        later_ms.push_back(1000.0 * g.solve_time_s);
+        over_budget += g.solve_time_s > 1e-3;
+      }
+      if (g.reachable && reference.goals[i].reachable && reference.goals[i].length_m > 0.5)
+        ratios.push_back(g.length_m / reference.goals[i].length_m);
+    }
+    std::sort(later_ms.begin(), later_ms.end());
+    std::sort(ratios.begin(), ratios.end());
+    const auto at = [](const std::vector<double>& v, double q) {
+      return v.empty() ? 0.0 : v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+    };
+    std::printf(
+        "  %-20s reachable %3d; first goal %.4f s; further goals median %.3f ms, p90 %.3f ms, "
+        "max %.3f ms, over 1 ms %d; total %.3f s; length / grid A* median %.3f max %.3f\n",
+        planners[p]->name().c_str(), reachable,
+        result.goals.empty() ? 0.0 : result.goals[0].solve_time_s, at(later_ms, 0.5),
+        at(later_ms, 0.9), later_ms.empty() ? 0.0 : later_ms.back(), over_budget,
+        result.total_time_s, at(ratios, 0.5), ratios.empty() ? 0.0 : ratios.back());
+  }
   return 0;
 }

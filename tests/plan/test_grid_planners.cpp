@@ -73,20 +73,22 @@ Cell randomFreeCell(const GridMap& map, std::mt19937& rng) {
   return {0, 0};
 }
 
-CellChange randomChange(Cell c, std::mt19937& rng) {
+CellChange randomChange(Cell c, std::mt19937& rng, int max_cost) {
   std::uniform_int_distribution<int> kind(0, 9);
-  std::uniform_int_distribution<int> cost(1, 5);
+  std::uniform_int_distribution<int> cost(1, max_cost);
   const int k = kind(rng);
   if (k < 4) return {c, CellState::kOccupied, kFreeCost};
   if (k < 5) return {c, CellState::kUnknown, kFreeCost};
   return {c, CellState::kFree, static_cast<double>(cost(rng))};
 }
 
-GridMap randomGrid(std::mt19937& rng, UnknownStyle style) {
+// Cell costs 1..max_cost; with max_cost 1 many paths tie, which is where rounding in the
+// planners' keys matters.
+GridMap randomGrid(std::mt19937& rng, UnknownStyle style, int max_cost) {
   std::uniform_int_distribution<int> size(20, 60);
   std::uniform_real_distribution<double> obstacle_fraction(0.10, 0.35);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::uniform_int_distribution<int> cost(1, 5);
+  std::uniform_int_distribution<int> cost(1, max_cost);
   const int w = size(rng);
   const int h = size(rng);
   const double p = obstacle_fraction(rng);
@@ -113,7 +115,8 @@ TEST(GridPlanners, EqualDijkstraOnRandomGridsBeforeAndAfterChanges) {
     SCOPED_TRACE(::testing::Message() << "seed " << seed);
     std::mt19937 rng(seed);
     const UnknownStyle style = static_cast<UnknownStyle>(seed % 3);
-    const GridMap map = randomGrid(rng, style);
+    const int max_cost = seed % 2 == 0 ? 5 : 1;
+    const GridMap map = randomGrid(rng, style, max_cost);
     const Cell start = randomFreeCell(map, rng);
     const Cell goal = randomFreeCell(map, rng);
     std::vector<std::unique_ptr<GridPlanner>> planners;
@@ -139,12 +142,13 @@ TEST(GridPlanners, EqualDijkstraOnRandomGridsBeforeAndAfterChanges) {
     for (int round = 0; round < 5; ++round) {
       SCOPED_TRACE(::testing::Message() << "round " << round);
       std::vector<CellChange> changes;
-      for (int i = 0; i < 8; ++i) changes.push_back(randomChange({ux(rng), uy(rng)}, rng));
+      for (int i = 0; i < 8; ++i)
+        changes.push_back(randomChange({ux(rng), uy(rng)}, rng, max_cost));
       // Cells on the current path (never the start or the goal themselves, mostly).
       const std::vector<Cell> path = planners[1]->path();
       for (int i = 0; i < 3 && path.size() > 2; ++i) {
         std::uniform_int_distribution<size_t> on(1, path.size() - 2);
-        changes.push_back(randomChange(path[on(rng)], rng));
+        changes.push_back(randomChange(path[on(rng)], rng, max_cost));
       }
       // Every other round, the robot also moves two cells along its path.
       Cell new_start = planners[0]->start();

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hobos/plan/bspline_smoother.h"
-#include "hobos/plan/lazy_prm_multi.h"
+#include "hobos/plan/ompl_lazy_prm.h"
 #include "hobos/plan/path_tracker.h"
 #include "hobos/sim/diff_drive.h"
 #include "hobos/sim/mesh_shapes.h"

@@ -1,6 +1,7 @@
 #include "hobos/plan/dstar_lite.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace hobos::plan {
 

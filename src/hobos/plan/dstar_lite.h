@@ -3,6 +3,8 @@
 // from the goal to the start, so that after cells change, or the robot moves, only the affected
 // part of the search is repaired.
 
+#include <algorithm>
+#include <cmath>
 #include <queue>
 #include <vector>
 
@@ -26,8 +28,12 @@ class DStarLite final : public GridPlanner {
   struct Key {
     double k1;
     double k2;
+    // First components equal up to rounding count as equal: along an optimal path g + h is
+    // the same in exact arithmetic, and a rounding error that orders a raised state after
+    // the start would stop a repair early with a stale path.
     friend bool operator<(const Key& a, const Key& b) {
-      return a.k1 < b.k1 || (a.k1 == b.k1 && a.k2 < b.k2);
+      const double eps = 1e-9 * std::max(1.0, std::abs(b.k1));
+      return a.k1 < b.k1 - eps || (a.k1 <= b.k1 + eps && a.k2 < b.k2);
     }
     friend bool operator==(const Key&, const Key&) = default;
   };

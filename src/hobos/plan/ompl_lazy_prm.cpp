@@ -1,4 +1,4 @@
-#include "hobos/plan/lazy_prm_multi.h"
+#include "hobos/plan/ompl_lazy_prm.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -28,44 +28,13 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-bool finite(const Vec3d& p) { return p.allFinite(); }
-
 }  // namespace
 
-bool LazyPrmConfig::isValid(std::string* error) const {
-  auto fail = [error](const char* why) {
-    if (error != nullptr) *error = why;
-    return false;
-  };
-  if (!finite(bounds_min_m) || !finite(bounds_max_m)) return fail("bounds must be finite");
-  const int dims = use_3d ? 3 : 2;
-  for (int i = 0; i < dims; ++i) {
-    if (!(bounds_max_m[i] > bounds_min_m[i])) return fail("bounds_max must exceed bounds_min");
-  }
-  if (!std::isfinite(plane_height_m)) return fail("plane_height_m must be finite");
-  if (!(check_resolution_m > 0.0) || !std::isfinite(check_resolution_m)) {
-    return fail("check_resolution_m must be positive");
-  }
-  if (!(robot_obstacle_radius_m >= 0.0) || !std::isfinite(robot_obstacle_radius_m)) {
-    return fail("robot_obstacle_radius_m must be non-negative");
-  }
-  if (max_roadmap_vertices < 10) return fail("max_roadmap_vertices must be at least 10");
-  if (!(goal_tolerance_m > 0.0) || !std::isfinite(goal_tolerance_m)) {
-    return fail("goal_tolerance_m must be positive");
-  }
-  return true;
-}
-
-double polylineLength(const std::vector<Vec3d>& path) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
-  return length;
-}
-
-struct LazyPrmMulti::Impl {
+struct OmplLazyPrm::Impl {
+  Impl(const LazyPrmConfig& c, PositionValidityFn validity)
+      : config(c), free(c, std::move(validity)) {}
   LazyPrmConfig config;
-  PositionValidityFn validity;
-  std::vector<Vec3d> robots;
+  FreeSpace free;
   std::shared_ptr<ob::RealVectorStateSpace> space;
   ob::SpaceInformationPtr si;
   std::shared_ptr<og::LazyPRMstar> planner;
@@ -82,25 +51,6 @@ struct LazyPrmMulti::Impl {
     if (config.use_3d) s->values[2] = p.z();
   }
 
-  [[nodiscard]] Vec3d project(const Vec3d& p) const {
-    return config.use_3d ? p : Vec3d(p.x(), p.y(), config.plane_height_m);
-  }
-
-  [[nodiscard]] bool isFree(const Vec3d& raw) const {
-    if (!finite(raw)) return false;
-    const Vec3d p = project(raw);
-    const int dims = config.use_3d ? 3 : 2;
-    for (int i = 0; i < dims; ++i) {
-      if (p[i] < config.bounds_min_m[i] || p[i] > config.bounds_max_m[i]) return false;
-    }
-    const double r2 = config.robot_obstacle_radius_m * config.robot_obstacle_radius_m;
-    for (const Vec3d& robot : robots) {
-      const Vec3d d = p - project(robot);
-      if (d.squaredNorm() < r2) return false;
-    }
-    return validity(p);
-  }
-
   void build() {
     const unsigned dims = config.use_3d ? 3U : 2U;
     space = std::make_shared<ob::RealVectorStateSpace>(dims);
@@ -112,7 +62,7 @@ struct LazyPrmMulti::Impl {
     space->setBounds(bounds);
     si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(
-        [this](const ob::State* state) { return isFree(toPosition(state)); });
+        [this](const ob::State* state) { return free.isFree(toPosition(state)); });
     // The resolution is a fraction of the space's extent (its largest distance).
     si->setStateValidityCheckingResolution(
         std::min(1.0, config.check_resolution_m / space->getMaximumExtent()));
@@ -170,22 +120,15 @@ struct LazyPrmMulti::Impl {
   }
 };
 
-LazyPrmMulti::LazyPrmMulti(const LazyPrmConfig& config, PositionValidityFn validity)
-    : config_(config), impl_(std::make_unique<Impl>()) {
-  std::string error;
-  if (!config.isValid(&error)) throw std::invalid_argument("LazyPrmConfig: " + error);
-  if (!validity) throw std::invalid_argument("LazyPrmMulti: empty validity function");
-  impl_->config = config;
-  impl_->validity = std::move(validity);
+OmplLazyPrm::OmplLazyPrm(const LazyPrmConfig& config, PositionValidityFn validity)
+    : config_(config), impl_(std::make_unique<Impl>(config, std::move(validity))) {
   impl_->build();
 }
 
-LazyPrmMulti::~LazyPrmMulti() = default;
-LazyPrmMulti::LazyPrmMulti(LazyPrmMulti&&) noexcept = default;
-LazyPrmMulti& LazyPrmMulti::operator=(LazyPrmMulti&&) noexcept = default;
+OmplLazyPrm::~OmplLazyPrm() = default;
 
-MultiGoalResult LazyPrmMulti::planToGoals(const Vec3d& start, const std::vector<Vec3d>& goals,
-                                          const PlanBudget& budget) {
+MultiGoalResult OmplLazyPrm::planToGoals(const Vec3d& start, const std::vector<Vec3d>& goals,
+                                         const PlanBudget& budget) {
   const auto t0 = Clock::now();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   MultiGoalResult result;
@@ -194,21 +137,23 @@ MultiGoalResult LazyPrmMulti::planToGoals(const Vec3d& start, const std::vector<
     g.length_m = kInf;
     g.simplified_length_m = kInf;
   }
-  result.start_valid = impl_->isFree(start);
+  result.start_valid = impl_->free.isFree(start);
   if (result.start_valid) {
     bool first = true;
     for (std::size_t i = 0; i < goals.size(); ++i) {
-      if (!impl_->isFree(goals[i])) continue;  // unreachable without asking the planner
+      if (!impl_->free.isFree(goals[i])) continue;  // unreachable without asking the planner
       const auto tg = Clock::now();
       const double goal_budget = first ? budget.first_goal_s : budget.per_goal_s;
       first = false;
       GoalResult& out = result.goals[i];
-      if (!impl_->solveOne(impl_->project(start), impl_->project(goals[i]), goal_budget, &out)) {
+      if (!impl_->solveOne(impl_->free.project(start), impl_->free.project(goals[i]), goal_budget,
+                           &out)) {
         out = GoalResult{};
         out.length_m = kInf;
         out.simplified_length_m = kInf;
       }
       out.solve_time_s = secondsSince(tg);
+      out.budget_exhausted = !out.reachable && out.solve_time_s >= goal_budget;
     }
     impl_->planner->clearQuery();
   }
@@ -216,22 +161,21 @@ MultiGoalResult LazyPrmMulti::planToGoals(const Vec3d& start, const std::vector<
   return result;
 }
 
-void LazyPrmMulti::setValidityChecker(PositionValidityFn validity) {
-  if (!validity) throw std::invalid_argument("LazyPrmMulti: empty validity function");
-  impl_->validity = std::move(validity);
+void OmplLazyPrm::setValidityChecker(PositionValidityFn validity) {
+  impl_->free.setValidity(std::move(validity));
   impl_->clearRoadmap();
 }
 
-void LazyPrmMulti::setOtherRobots(std::vector<Vec3d> positions) {
-  impl_->robots = std::move(positions);
+void OmplLazyPrm::setOtherRobots(std::vector<Vec3d> positions) {
+  impl_->free.setOtherRobots(std::move(positions));
   impl_->clearRoadmap();
 }
 
-void LazyPrmMulti::markSpaceChanged() { impl_->clearRoadmap(); }
+void OmplLazyPrm::markSpaceChanged() { impl_->clearRoadmap(); }
 
-bool LazyPrmMulti::isFree(const Vec3d& p) const { return impl_->isFree(p); }
+bool OmplLazyPrm::isFree(const Vec3d& p) const { return impl_->free.isFree(p); }
 
-std::size_t LazyPrmMulti::roadmapVertexCount() const {
+std::size_t OmplLazyPrm::roadmapVertexCount() const {
   ob::PlannerData data(impl_->si);
   impl_->planner->getPlannerData(data);
   return data.numVertices();
