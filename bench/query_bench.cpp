@@ -1,5 +1,7 @@
 // Speed of the Eq. (4) collision check and the closest-obstacle query on a carpark map at
-// 5 cm, built by integrating simulated depth frames along the first route of the world.
+// 5 cm, built by integrating simulated depth frames along the first route of the world:
+// queries that walk the patches' blocks against the occupied-voxel index, and the index's
+// incremental refresh after each frame against rebuilding it.
 //
 //   build/release/bench/query_bench [--frames 120] [--queries 20000] [--seed 1]
 
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
   manifold::ManifoldMap map(0, manifold::PrivateMapConfig{});
   const auto& loop = world.routes.front().waypoints_world;
   std::vector<Vec3d> path;
+  query::ObstacleQuery indexed(map);  // refreshed after every frame
+  std::vector<double> refresh_ms;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i) {
     const double t = double(i) / frames * double(loop.size() - 1);
@@ -61,18 +65,23 @@ int main(int argc, char** argv) {
     const Transform T = cameraAt(eye, 0.7 * i);
     const DepthImage depth = camera.render(caster, T, std::uint64_t(i));
     (void)map.privateMap().integrate({depth, camera.intrinsics(), T, 0.1 * i});
+    const auto r0 = std::chrono::steady_clock::now();
+    indexed.refresh();
+    refresh_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
   }
   (void)map.privateMap().terminateActive();
+  indexed.refresh();
   const double build_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::size_t blocks = 0;
   for (const manifold::Patch* patch : map.allPatches()) blocks += patch->tsdf.numBlocks();
 
-  const query::ObstacleQuery live(map);
-  query::ObstacleQueryConfig snapshot_config;
-  snapshot_config.snapshot_occupied = true;
+  query::ObstacleQueryConfig walking_config;
+  walking_config.index_occupied = false;
+  const query::ObstacleQuery walking(map, walking_config);
   const auto t1 = std::chrono::steady_clock::now();
-  const query::ObstacleQuery snapshot(map, snapshot_config);
+  const query::ObstacleQuery rebuilt(map);
   const double index_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   std::mt19937 rng(seed);
@@ -84,8 +93,12 @@ int main(int argc, char** argv) {
 
   std::printf("carpark map: %d frames in %.1f s, %zu patches, %zu blocks (5 cm voxels)\n", frames,
               build_s, map.allPatches().size(), blocks);
-  std::printf("snapshot index built in %.1f ms\n", index_ms);
-  for (const query::ObstacleQuery* q : {&live, &snapshot}) {
+  std::printf(
+      "index: rebuilt from scratch in %.1f ms; refreshed after each frame in median %.2f ms, "
+      "max %.2f ms (%.3f of a rebuild)\n",
+      index_ms, median(refresh_ms), *std::max_element(refresh_ms.begin(), refresh_ms.end()),
+      median(refresh_ms) / index_ms);
+  for (const query::ObstacleQuery* q : {&walking, static_cast<const query::ObstacleQuery*>(&indexed), &rebuilt}) {
     using Clock = std::chrono::steady_clock;
     constexpr int kBatch = 10;
     std::vector<double> collision_us, closest_us;
@@ -105,8 +118,10 @@ int main(int argc, char** argv) {
     std::printf(
         "%s: inCollision (d_des 0.3 m, alpha_z 1) median %.2f us per query, %d of %d in "
         "collision; closestObstacle (search 1 m) median %.2f us\n",
-        q == &live ? "live" : "snapshot", median(collision_us), collisions, queries,
-        median(closest_us));
+        q == &walking   ? "walking the blocks"
+        : q == &indexed ? "index, refreshed"
+                        : "index, rebuilt",
+        median(collision_us), collisions, queries, median(closest_us));
   }
   return 0;
 }

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -77,10 +80,9 @@ TEST_F(QueryTest, DistanceAndDirectionInsideTheBand) {
 }
 
 TEST_F(QueryTest, DistanceAndDirectionBeyondTheBand) {
-  ObstacleQuery query(map_);
-  ObstacleQueryConfig snapshot;
-  snapshot.snapshot_occupied = true;
-  const ObstacleQuery indexed(map_, snapshot);
+  ObstacleQueryConfig walking;
+  walking.index_occupied = false;
+  const ObstacleQuery query(map_, walking), indexed(map_);
   for (const Vec3d& p : {Vec3d(-0.9, 0.0, 0.0), Vec3d(-0.6, 0.6, 0.2), Vec3d(0.1, -0.85, 0.1)}) {
     const double d = scene_.signedDistance(p);
     ASSERT_GT(d, 0.3);
@@ -122,9 +124,9 @@ TEST_F(QueryTest, BadPositionsGiveNoAnswer) {
 }
 
 TEST_F(QueryTest, EllipsoidMatchesBruteForce) {
-  ObstacleQueryConfig snapshot;
-  snapshot.snapshot_occupied = true;
-  const ObstacleQuery query(map_), indexed(map_, snapshot);
+  ObstacleQueryConfig walking;
+  walking.index_occupied = false;
+  const ObstacleQuery query(map_, walking), indexed(map_);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0), axis(0.05, 0.6), alpha(0.3, 2.5);
   int collisions = 0;
@@ -264,32 +266,91 @@ TEST(SharedMapTest, QueriesWhileIntegrating) {
   SharedMap shared(1, config);
   const PinholeIntrinsics K = test::smallCamera(64, 48);
   const std::vector<Transform> poses = test::orbit(24, 1.5);
+  // One query for the whole run: its index is refreshed under the writer's lock.
+  std::optional<ObstacleQuery> query;
+  shared.write([&](manifold::ManifoldMap& map) { query.emplace(map); });
   std::atomic<bool> done{false};
   std::thread writer([&] {
     for (const Transform& T : poses) {
       const DepthImage depth = scene.renderDepth(K, T);
       shared.write([&](manifold::ManifoldMap& map) {
         (void)map.privateMap().integrate({depth, K, T, 0.0});
+        query->refresh();
       });
     }
     done = true;
   });
   int queries = 0, hits = 0;
   while (!done || queries < 50) {
-    hits += shared.read([&](const manifold::ManifoldMap& map) {
-      ObstacleQuery query(map);
-      const auto info = query.closestObstacle(Vec3d(0.0, 0.0, 0.7));
-      return int(query.inCollision(Vec3d(0.7, 0.0, 0.0), 0.3, 1.0)) + int(info && info->known);
+    hits += shared.read([&](const manifold::ManifoldMap&) {
+      const auto info = query->closestObstacle(Vec3d(0.0, 0.0, 0.7));
+      return int(query->inCollision(Vec3d(0.7, 0.0, 0.0), 0.3, 1.0)) + int(info && info->known);
     });
     ++queries;
   }
   writer.join();
-  const bool final_hit = shared.read([](const manifold::ManifoldMap& map) {
-    return ObstacleQuery(map).inCollision(Vec3d(0.7, 0.0, 0.0), 0.3, 1.0);
+  const bool final_hit = shared.read([&](const manifold::ManifoldMap& map) {
+    EXPECT_EQ(query->inCollision(Vec3d(0.7, 0.0, 0.0), 0.3, 1.0),
+              ObstacleQuery(map).inCollision(Vec3d(0.7, 0.0, 0.0), 0.3, 1.0));
+    return query->inCollision(Vec3d(0.7, 0.0, 0.0), 0.3, 1.0);
   });
   EXPECT_TRUE(final_hit);
   EXPECT_GE(queries, 50);
   EXPECT_GE(hits, 0);
+}
+
+// Every indexed centre, sorted, for comparing two indexes.
+std::vector<std::array<double, 3>> indexedCentres(const OccupiedIndex& index) {
+  std::vector<std::array<double, 3>> out;
+  Aabb all;
+  all.min = Vec3d::Constant(-1e6);
+  all.max = Vec3d::Constant(1e6);
+  index.forEachInBox(all, [&](const Vec3d& c) {
+    out.push_back({c.x(), c.y(), c.z()});
+    return false;
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(OccupiedIndexTest, IncrementalEqualsRebuiltThroughIntegrationMovesAndRemovals) {
+  const sim::AnalyticScene scene = test::sphereScene();
+  manifold::PrivateMapConfig config;
+  config.voxel_size_m = 0.05f;
+  config.integrator.truncation_m = 0.2f;
+  config.lifetime.max_frames = 6;  // several patches, terminated along the way
+  manifold::ManifoldMap map(1, config);
+  const auto occupied = [](const tsdf::Voxel& v) { return v.weight > 0.0f && v.distance_m < 0.0f; };
+  OccupiedIndex incremental(0.4, occupied);
+  const PinholeIntrinsics K = test::smallCamera(64, 48);
+  std::size_t reindexed_blocks = 0, total_blocks = 0;
+  for (const Transform& T : test::orbit(20, 1.5)) {
+    (void)map.privateMap().integrate({scene.renderDepth(K, T), K, T, 0.0});
+    reindexed_blocks += incremental.update(map).blocks_reindexed;
+    for (const manifold::Patch* patch : map.allPatches()) total_blocks += patch->tsdf.numBlocks();
+    OccupiedIndex rebuilt(0.4, occupied);
+    rebuilt.update(map);
+    ASSERT_EQ(indexedCentres(incremental), indexedCentres(rebuilt));
+  }
+  ASSERT_GE(map.allPatches().size(), 3U);
+  // Terminated patches are not read again: far fewer blocks than rebuilding every frame.
+  EXPECT_LT(reindexed_blocks, total_blocks / 2);
+  // A terminated patch moved by alignment, then one removed.
+  const PatchKey first = map.allPatches().front()->key;
+  Transform moved = map.allPatches().front()->T_world_patch;
+  moved.translation() += Vec3d(0.3, -0.2, 0.1);
+  ASSERT_TRUE(map.privateMap().movePatch(first, moved));
+  EXPECT_EQ(incremental.update(map).patches_reindexed, 1U);
+  OccupiedIndex rebuilt(0.4, occupied);
+  rebuilt.update(map);
+  EXPECT_EQ(indexedCentres(incremental), indexedCentres(rebuilt));
+  ASSERT_TRUE(map.privateMap().erase(first));
+  EXPECT_GT(incremental.update(map).blocks_dropped, 0U);
+  OccupiedIndex rebuilt2(0.4, occupied);
+  rebuilt2.update(map);
+  EXPECT_EQ(indexedCentres(incremental), indexedCentres(rebuilt2));
+  EXPECT_EQ(incremental.size(), rebuilt2.size());
+  EXPECT_THROW(OccupiedIndex(0.0, occupied), std::invalid_argument);
 }
 
 }  // namespace

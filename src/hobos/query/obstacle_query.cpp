@@ -20,50 +20,23 @@ bool isQueryablePoint(const Vec3d& p_world) {
 
 ObstacleQuery::ObstacleQuery(const manifold::ManifoldMap& map, ObstacleQueryConfig config)
     : map_(map), config_(config) {
-  if (!config_.snapshot_occupied) return;
+  if (!config_.index_occupied) return;
   if (!finitePositive(config_.index_cell_m)) config_.index_cell_m = 0.4;
-  const double cell = config_.index_cell_m;
-  for (const manifold::Patch* patch : map_.allPatches())
-    for (const auto& [index, block] : patch->tsdf.blocks())
-      for (int i = 0; i < tsdf::kVoxelsPerBlock; ++i) {
-        if (!isOccupied(block->voxels[i])) continue;
-        const Vec3d c =
-            patch->T_world_patch * patch->tsdf.voxelCenter(tsdf::globalVoxelIndex(index, i));
-        if (!isQueryablePoint(c)) continue;
-        occupied_[(c / cell).array().floor().cast<int>().matrix()].push_back(c);
-      }
+  index_.emplace(config_.index_cell_m,
+                 [this](const tsdf::Voxel& voxel) { return isOccupied(voxel); });
+  index_->update(map_);
+}
+
+OccupiedIndexStats ObstacleQuery::refresh() {
+  return index_ ? index_->update(map_) : OccupiedIndexStats{};
 }
 
 template <typename Visit>
 bool ObstacleQuery::forEachOccupied(const Aabb& box_world, Visit&& visit) const {
-  if (!config_.snapshot_occupied) {
-    const auto occupied = [this](const tsdf::Voxel& voxel) { return isOccupied(voxel); };
-    return forEachVoxelInBox(map_, box_world, occupied,
-                             [&](const tsdf::Voxel&, const Vec3d& c) { return visit(c); });
-  }
-  if (occupied_.empty() || box_world.empty()) return false;
-  const double cell = config_.index_cell_m;
-  const Vec3d lo_d = (box_world.min / cell).array().floor();
-  const Vec3d hi_d = (box_world.max / cell).array().floor();
-  const Vec3d span = hi_d - lo_d + Vec3d::Ones();
-  const auto visitCell = [&](const std::vector<Vec3d>& centres) {
-    for (const Vec3d& c : centres)
-      if (box_world.contains(c) && visit(c)) return true;
-    return false;
-  };
-  if (span.prod() > double(occupied_.size())) {
-    for (const auto& [key, centres] : occupied_)
-      if (visitCell(centres)) return true;
-    return false;
-  }
-  const Vec3i lo = lo_d.cast<int>(), hi = hi_d.cast<int>();
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const auto it = occupied_.find(Vec3i(x, y, z));
-        if (it != occupied_.end() && visitCell(it->second)) return true;
-      }
-  return false;
+  if (index_) return index_->forEachInBox(box_world, visit);
+  const auto occupied = [this](const tsdf::Voxel& voxel) { return isOccupied(voxel); };
+  return forEachVoxelInBox(map_, box_world, occupied,
+                           [&](const tsdf::Voxel&, const Vec3d& c) { return visit(c); });
 }
 
 float ObstacleQuery::truncation() const {

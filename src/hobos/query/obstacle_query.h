@@ -4,14 +4,15 @@
 // (private and public).
 //
 // Not thread-safe against concurrent integration by itself: wrap the map in a SharedMap
-// (shared_map.h) and run queries inside SharedMap::read().
+// (shared_map.h), run queries inside SharedMap::read() and refresh() inside
+// SharedMap::write(), after the map changed.
 
 #include <optional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "hobos/manifold/manifold_map.h"
+#include "hobos/query/occupied_index.h"
 
 namespace hobos::query {
 
@@ -24,10 +25,12 @@ struct ObstacleQueryConfig {
   float min_weight = 1e-6f;
   // The TSDF truncation distance d_max; <= 0 takes the private map's integrator setting.
   float truncation_m = 0.0f;
-  // Index the occupied voxel centres (world frame, in cells of index_cell_m) when the query
-  // is made: the voxel searches (inCollision, closestObstacle beyond the band) then see the
-  // map as it was then and are several times faster. Rebuild the query after the map changes.
-  bool snapshot_occupied = false;
+  // Index the occupied voxel centres in world cells of index_cell_m (occupied_index.h): the
+  // voxel searches (inCollision, closestObstacle beyond the band) then look at a few cells
+  // instead of every overlapping patch. The index sees the map as of the last refresh():
+  // call it after the map changes (it re-reads only the changed blocks). Off: every query
+  // walks the patches' blocks (always current, tens of times slower).
+  bool index_occupied = true;
   double index_cell_m = 0.4;
 };
 
@@ -44,8 +47,11 @@ struct ObstacleInfo {
 
 class ObstacleQuery {
  public:
-  // Keeps a reference: `map` must outlive the query.
+  // Keeps a reference: `map` must outlive the query. Builds the index (if on).
   explicit ObstacleQuery(const manifold::ManifoldMap& map, ObstacleQueryConfig config = {});
+
+  // Brings the occupied-voxel index up to date with the map (nothing when it is off).
+  OccupiedIndexStats refresh();
 
   [[nodiscard]] const ObstacleQueryConfig& config() const { return config_; }
 
@@ -82,8 +88,7 @@ class ObstacleQuery {
 
   const manifold::ManifoldMap& map_;
   ObstacleQueryConfig config_;
-  // snapshot_occupied: world cell -> occupied voxel centres in it.
-  std::unordered_map<Vec3i, std::vector<Vec3d>, tsdf::BlockIndexHash> occupied_;
+  std::optional<OccupiedIndex> index_;
 };
 
 // True for a world point that queries accept (finite, within 1e6 m of the origin).
