@@ -477,6 +477,33 @@ TEST(LazyPrmStarTest, ZeroBudgetGivesUpInsteadOfSearching) {
   EXPECT_TRUE(r2.goals[0].reachable);
 }
 
+// 3-D: a floor-to-ceiling slab at x = 2 with one window high up; the path must climb to it.
+TEST(LazyPrmStarTest, ThreeDimensionalPathThroughAWindow) {
+  const auto valid = [](const Vec3d& p) {
+    if (std::abs(p.x() - 2.0) > 0.1) return true;
+    return (p - Vec3d(2.0, 2.0, 3.0)).cwiseAbs().maxCoeff() < 0.4;
+  };
+  LazyPrmConfig config;
+  config.use_3d = true;
+  config.bounds_min_m = Vec3d(0.0, 0.0, 0.0);
+  config.bounds_max_m = Vec3d(4.0, 4.0, 4.0);
+  config.max_roadmap_vertices = 3000;
+  LazyPrmStar prm(config, valid);
+  const Vec3d start(0.5, 2.0, 0.5), goal(3.5, 2.0, 0.5);
+  const MultiGoalResult r = prm.planToGoals(start, {goal, {2.0, 2.0, 1.0}}, PlanBudget{10, 10});
+  ASSERT_TRUE(r.goals[0].reachable);
+  EXPECT_FALSE(r.goals[1].reachable);  // inside the slab
+  // Up to the window (z about 3) and back down: at least the two slanted legs.
+  const double lower_bound = 2.0 * std::hypot(1.5 - 0.4, 3.0 - 0.4 - 0.5);
+  EXPECT_GT(r.goals[0].length_m, lower_bound);
+  const auto& path = r.goals[0].simplified_path;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (int k = 0; k <= 100; ++k)
+      EXPECT_TRUE(valid(path[i - 1] + (path[i] - path[i - 1]) * (k / 100.0)));
+  EXPECT_EQ(path.front(), start);
+  EXPECT_EQ(path.back(), goal);
+}
+
 TEST(LazyPrmConfigTest, RejectsBadConfigs) {
   LazyPrmConfig c;
   EXPECT_TRUE(c.isValid());
