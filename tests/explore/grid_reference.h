@@ -73,12 +73,13 @@ inline Vec3i randomCell(const ExplorationGrid& grid, std::mt19937& rng) {
   return {int(rng() % grid.dims().x()), int(rng() % grid.dims().y()), int(rng() % grid.dims().z())};
 }
 
-// Random explored blobs (so that there are interiors and frontiers), occupied cells and a few
-// cleared ones.
-inline void randomOperations(ExplorationGrid& grid, std::mt19937& rng, int count) {
+// Random explored blobs (so that there are interiors and frontiers), occupied cells and, unless
+// `grow_only`, a few cleared ones (a cleared Occupied bit does not travel by merges).
+inline void randomOperations(ExplorationGrid& grid, std::mt19937& rng, int count,
+                             bool grow_only = false) {
   for (int i = 0; i < count; ++i) {
     const Vec3i c = randomCell(grid, rng);
-    switch (rng() % 6) {
+    switch (rng() % (grow_only ? 5 : 6)) {
       case 0:
       case 1:
         grid.markExplored(c);

@@ -138,7 +138,7 @@ TEST(GridMerge, DeltasReproduceTheSendersGrid) {
   ExplorationGrid sender(sharedBox()), receiver(sharedBox()), by_whole_grids(sharedBox());
   std::uint64_t sent = 0;
   for (int step = 0; step < 6; ++step) {
-    test::randomOperations(sender, rng, 40);
+    test::randomOperations(sender, rng, 40, /*grow_only=*/true);
     sender.setIntentions(step % 2 ? 3 : 11, test::randomCells(sender, rng, 25));
     const GridDelta delta = collectDelta(sender, sent);
     EXPECT_EQ(delta.since_generation, sent);
@@ -158,6 +158,19 @@ TEST(GridMerge, DeltasReproduceTheSendersGrid) {
     EXPECT_NE(cell.status, 0u);
     EXPECT_EQ(cell.status & ~kSharedMask, 0u);
   }
+}
+
+TEST(GridMerge, AClearedOccupiedBitDoesNotTravel) {
+  ExplorationGrid sender(sharedBox()), receiver(sharedBox());
+  sender.setOccupied(Vec3i(4, 4, 4), true);
+  mergeGrid(receiver, sender);
+  sender.setOccupied(Vec3i(4, 4, 4), false);
+  const MergeSummary summary = mergeGrid(receiver, sender);
+  EXPECT_EQ(summary.cells_changed, 0u);
+  EXPECT_TRUE(receiver.isOccupied(Vec3i(4, 4, 4)));  // OR: refreshed locally from the TSDF map
+  receiver.setOccupied(Vec3i(4, 4, 4), false);
+  EXPECT_TRUE(receiver.isExplored(Vec3i(4, 4, 4)));
+  test::expectConsistentWithBruteForce(receiver);
 }
 
 }  // namespace

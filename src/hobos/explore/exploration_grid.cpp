@@ -25,6 +25,7 @@ bool ExplorationGridConfig::isValid(std::string* error) const {
 }
 
 Vec3i ExplorationGridConfig::dims() const {
+  if (!isValid(nullptr)) return Vec3i::Zero();
   // The small tolerance keeps an extent that is a multiple of the cell size (10 m / 0.2 m)
   // from gaining a cell by rounding.
   const Eigen::Array3d cells = (box_world.max - box_world.min).array() / cell_size_m;

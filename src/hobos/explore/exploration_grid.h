@@ -45,7 +45,8 @@ struct ExplorationGridConfig {
   static constexpr std::uint64_t kMaxCells = std::uint64_t{1} << 27;
 
   [[nodiscard]] bool isValid(std::string* error) const;
-  // Cells per axis: ceil(extent / cell size), the last cell may stick out of the box.
+  // Cells per axis: ceil(extent / cell size), the last cell may stick out of the box; zero
+  // for an invalid config.
   [[nodiscard]] Vec3i dims() const;
 };
 
