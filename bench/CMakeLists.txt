@@ -46,3 +46,9 @@ hobos_warnings(query_bench)
 add_executable(lazy_prm_bench lazy_prm_bench.cpp)
 target_link_libraries(lazy_prm_bench PRIVATE hobos::plan hobos::sim CLI11::CLI11)
 hobos_warnings(lazy_prm_bench)
+
+# explore_grid_bench: exploration grid marking, utility, intentions (paper bits vs side table),
+# merge and codec.
+add_executable(explore_grid_bench explore_grid_bench.cpp)
+target_link_libraries(explore_grid_bench PRIVATE hobos::explore CLI11::CLI11)
+hobos_warnings(explore_grid_bench)

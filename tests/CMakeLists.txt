@@ -9,7 +9,8 @@ foreach(layer core tsdf manifold query plan explore io sim mission)
     target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     hobos_warnings(test_${layer})
-    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60)
+    # Named <layer>.<Suite>.<Test>, so that `ctest -R <layer>` runs one layer's tests.
+    gtest_discover_tests(test_${layer} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 
