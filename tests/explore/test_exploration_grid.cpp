@@ -153,6 +153,14 @@ TEST(ExplorationGrid, OutOfRangeCellsGetDefinedAnswers) {
   const std::vector<Vec3i> cells = {outside, negative, Vec3i(1, 1, 1)};
   grid.setIntentions(2, cells);
   EXPECT_EQ(grid.intentionsOf(2), std::vector<Vec3i>{Vec3i(1, 1, 1)});
+  const CellId past_end = CellId(grid.numCells());
+  EXPECT_EQ(grid.status(past_end), 0u);
+  EXPECT_FALSE(grid.markExplored(past_end));
+  EXPECT_FALSE(grid.setOccupied(past_end, true));
+  EXPECT_FALSE(grid.mergeStatus(past_end, kExploredBit));
+  EXPECT_FALSE(grid.hasIntention(past_end, 2));
+  EXPECT_FALSE(grid.hasIntentionOfOthers(past_end, 0));
+  EXPECT_THROW(grid.mergeIntentions(3, 1, std::vector<CellId>{past_end}), InputError);
   EXPECT_EQ(grid.numExplored(), 0u);
 }
 

@@ -123,7 +123,7 @@ bool ExplorationGrid::markExplored(const Vec3i& cell) {
 }
 
 bool ExplorationGrid::markExplored(CellId id) {
-  if (status_[id] & kExploredBit) return false;
+  if (id >= status_.size() || (status_[id] & kExploredBit)) return false;
   status_[id] |= kExploredBit;
   ++num_explored_;
   stamp(id);
@@ -141,7 +141,7 @@ bool ExplorationGrid::setOccupied(const Vec3i& cell, bool occupied) {
 }
 
 bool ExplorationGrid::setOccupied(CellId id, bool occupied) {
-  if (bool(status_[id] & kOccupiedBit) == occupied) return false;
+  if (id >= status_.size() || bool(status_[id] & kOccupiedBit) == occupied) return false;
   if (occupied) {
     markExplored(id);
     status_[id] |= kOccupiedBit;
@@ -166,6 +166,7 @@ bool ExplorationGrid::mergeStatus(CellId id, std::uint32_t received_status) {
 // ---- Intentions ------------------------------------------------------------------------------
 
 bool ExplorationGrid::hasIntention(CellId id, RobotId robot) const {
+  if (id >= status_.size()) return false;
   if (robot < RobotId(kNumIntentionBits)) return status_[id] & intentionBit(int(robot));
   if (!has_extended_[id]) return false;
   const std::vector<RobotId>& robots = extended_intentions_.at(id);

@@ -16,8 +16,9 @@
 //   sent as a delta (grid_delta.h) at 8 bytes per 512 cells of memory.
 //
 // Cells are addressed by integer coordinates (Vec3i, cell (0, 0, 0) at the box's min corner)
-// or by their linear id x + nx (y + ny z). Out-of-range cells: queries answer "unexplored, no
-// flags" and mutators change nothing and return false.
+// or by their linear id x + nx (y + ny z). Out-of-range cells and ids: queries answer
+// "unexplored, no flags" and mutators change nothing and return false (idOf and cellAt assert
+// their argument is in range).
 
 #include <array>
 #include <cassert>
@@ -40,7 +41,7 @@ using CellId = std::uint32_t;
 
 struct ExplorationGridConfig {
   Aabb box_world;            // the box to cover; the grid starts at its min corner
-  double cell_size_m = 0.2;  // the paper's 20 cm
+  double cell_size_m = 0.2;  // 20 cm, as the occupancy grid of the paper's Fig. 11
   // Refuses grids larger than this (512 MiB of statuses).
   static constexpr std::uint64_t kMaxCells = std::uint64_t{1} << 27;
 
@@ -108,7 +109,9 @@ class ExplorationGrid {
   [[nodiscard]] std::uint32_t status(const Vec3i& cell) const {
     return contains(cell) ? status_[idOf(cell)] : 0u;
   }
-  [[nodiscard]] std::uint32_t status(CellId id) const { return status_[id]; }
+  [[nodiscard]] std::uint32_t status(CellId id) const {
+    return id < status_.size() ? status_[id] : 0u;
+  }
   [[nodiscard]] std::span<const std::uint32_t> statuses() const { return status_; }
   [[nodiscard]] bool isExplored(const Vec3i& cell) const { return status(cell) & kExploredBit; }
   [[nodiscard]] bool isOccupied(const Vec3i& cell) const { return status(cell) & kOccupiedBit; }
@@ -148,6 +151,7 @@ class ExplorationGrid {
   }
   // Whether a robot other than `robot` intends to observe the cell.
   [[nodiscard]] bool hasIntentionOfOthers(CellId id, RobotId robot) const {
+    if (id >= status_.size()) return false;
     std::uint32_t others = kIntentionMask;
     if (robot < RobotId(kNumIntentionBits)) others &= ~intentionBit(int(robot));
     if (status_[id] & others) return true;
