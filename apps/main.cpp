@@ -13,6 +13,7 @@
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/io/world_file.h"
+#include "hobos/mission/explore_outputs.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/mission/sim_outputs.h"
@@ -283,6 +284,112 @@ int runSim(const SimOptions& o) {
   return 0;
 }
 
+struct ExploreOptions {
+  std::string world = "carpark";
+  std::uint64_t seed = 1;
+  int robots = 3;
+  std::string strategy = "nbv";
+  std::string marking = "visibility";
+  std::string planner = "lazy-prm-star";
+  bool random_starts = false;
+  bool true_poses = false;
+  double stop_coverage = 0.9;
+  double max_time_s = 900.0;
+  double beta = 0.25;
+  fs::path out = "hobos-explore";
+};
+
+void addExploreCommand(CLI::App& app, ExploreOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "explore",
+      "Explore a simulated world's box with a fleet (paper 000, Algorithm 2): next-best views "
+      "J = U exp(-beta C) over one-to-many Lazy-PRM*, shared grids, patches and intentions. "
+      "Runs to the stop coverage or the time limit; writes the merged map, trajectories, "
+      "coverage.csv and metrics.json.");
+  cmd->add_option("--world", o.world,
+                  "A world generator (carpark, storage, office, maze, hobos_u, hobos_holes) or a "
+                  "world file (.yaml)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of the world, the starts and all noise")
+      ->capture_default_str();
+  cmd->add_option("--robots", o.robots, "Number of robots")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--strategy", o.strategy,
+                  "nbv (Eq. 5 with intentions) or nearest (nearest frontier, as explore_lite)")
+      ->check(CLI::IsMember({"nbv", "nearest"}))
+      ->capture_default_str();
+  cmd->add_option("--marking", o.marking,
+                  "visibility (cells the depth rays crossed) or frustum (the paper's rule)")
+      ->check(CLI::IsMember({"visibility", "frustum"}))
+      ->capture_default_str();
+  cmd->add_option("--planner", o.planner, "lazy-prm-star, ompl-lazy-prm-star or grid-astar")
+      ->check(CLI::IsMember({"lazy-prm-star", "ompl-lazy-prm-star", "grid-astar"}))
+      ->capture_default_str();
+  cmd->add_flag("--random-starts", o.random_starts, "Random free starts instead of the world's");
+  cmd->add_flag("--true-poses", o.true_poses, "Map with ground-truth poses instead of odometry");
+  cmd->add_option("--stop-coverage", o.stop_coverage, "Grid coverage that ends the mission")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--max-time", o.max_time_s, "Time limit in simulated seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--beta", o.beta, "Eq. (5)'s weight of the path length, 1/m")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+}
+
+int runExplore(const ExploreOptions& o) {
+  const fs::path world_path(o.world);
+  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
+                               ? io::loadWorldFile(world_path)
+                               : sim::generateWorld(o.world, o.seed);
+  mission::ExploreMissionConfig config;
+  config.robots = o.robots;
+  config.seed = o.seed;
+  config.random_starts = o.random_starts;
+  config.map_with_true_poses = o.true_poses;
+  config.stop_coverage = o.stop_coverage;
+  config.max_time_s = o.max_time_s;
+  config.agent.nbv.beta_per_m = o.beta;
+  config.agent.nbv.strategy = o.strategy == "nbv" ? explore::ExploreStrategy::kNextBestView
+                                                  : explore::ExploreStrategy::kNearestFrontier;
+  config.agent.marking =
+      o.marking == "frustum" ? explore::ViewMode::kFrustum : explore::ViewMode::kVisibility;
+  config.agent.planner = o.planner == "ompl-lazy-prm-star" ? agent::PlannerKind::kOmplLazyPrm
+                         : o.planner == "grid-astar"       ? agent::PlannerKind::kGridAStar
+                                                           : agent::PlannerKind::kLazyPrmStar;
+  std::printf("world %s: box %.1f x %.1f x %.1f m, %d robot(s), strategy %s, %s marking\n",
+              world.name.c_str(), world.explore_box.max.x() - world.explore_box.min.x(),
+              world.explore_box.max.y() - world.explore_box.min.y(),
+              world.explore_box.max.z() - world.explore_box.min.z(), o.robots, o.strategy.c_str(),
+              o.marking.c_str());
+  ProgressBar bar("exploring");
+  const auto target = std::size_t(std::lround(1000 * o.stop_coverage));
+  const mission::ExploreMissionResult result =
+      mission::runExploreMission(world, config, [&](double, double coverage) {
+        bar(std::min(target, std::size_t(std::lround(1000 * coverage))), target);
+      });
+  bar(target, target);
+  mission::writeExploreOutputs(o.out, result, config);
+  for (const mission::ExplorerRun& run : result.robots) {
+    const auto [median, max] = mission::medianAndMax(run.nbv_times_s);
+    std::printf("%s: %.1f m driven, %d views (median %.3f s, max %.3f s to plan)%s%s\n",
+                run.name.c_str(), run.distance_m, run.views_planned, median, max,
+                run.collided ? ", collided" : "",
+                run.done_reason.empty() ? "" : (", stopped: " + run.done_reason).c_str());
+  }
+  const mission::CoverageSample last =
+      result.coverage.empty() ? mission::CoverageSample{} : result.coverage.back();
+  std::printf(
+      "%s after %.1f s: grid coverage %.1f%%, ground truth %.1f%%; %.1f s wall time; wrote "
+      "%s/metrics.json\n",
+      result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
+      result.wall_time_s, o.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -292,10 +399,13 @@ int main(int argc, char** argv) {
   addMapCommand(app, map_options);
   SimOptions sim_options;
   addSimCommand(app, sim_options);
+  ExploreOptions explore_options;
+  addExploreCommand(app, explore_options);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("map")) return runMap(map_options);
     if (app.got_subcommand("sim")) return runSim(sim_options);
+    if (app.got_subcommand("explore")) return runExplore(explore_options);
   } catch (const InputError& e) {
     std::fprintf(stderr, "hobos: %s\n", e.what());
     return 2;

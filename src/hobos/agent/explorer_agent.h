@@ -1,0 +1,149 @@
+#pragma once
+// One robot's onboard exploration stack (paper 000, Section V-C, Fig. 7): it maps its depth
+// into its private patches, keeps the exploration grid, plans next-best views (Algorithm 2)
+// and follows them, and exchanges patches, grids and positions with the other robots. It
+// knows only what its sensors, its odometry and the messages tell it, never ground truth.
+//
+// The four concurrent tasks run on the caller's clock, in step():
+//  - at grid_update_hz (10 Hz): newly explored cells from the current pose (frustum) or the
+//    last depth image (visibility);
+//  - when the time t_go to reach the current view has elapsed (or the view is reached, or its
+//    path is blocked): a new next-best view;
+//  - on reception (onMessage): merging grids, patches into the public map, positions;
+//  - at control rate (every step): path following, then turning to the view's yaw.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hobos/agent/messages.h"
+#include "hobos/explore/exploration_grid.h"
+#include "hobos/explore/next_best_view.h"
+#include "hobos/explore/sensor_marking.h"
+#include "hobos/manifold/manifold_map.h"
+#include "hobos/plan/bspline_smoother.h"
+#include "hobos/plan/free_space.h"
+#include "hobos/plan/path_tracker.h"
+#include "hobos/query/obstacle_query.h"
+#include "hobos/sim/pose2d.h"
+
+namespace hobos::agent {
+
+enum class PlannerKind : std::uint8_t { kLazyPrmStar, kOmplLazyPrm, kGridAStar };
+
+struct ExplorerAgentConfig {
+  manifold::PrivateMapConfig map;  // paper: 5 cm voxels, d_max 0.5 m, 3 m / 90 degree patches
+  double grid_cell_m = 0.2;
+  explore::SensorFrustum frustum;  // the depth camera's pyramid
+  // kVisibility: only cells the depth rays crossed; kFrustum: the paper's rule (every cell in
+  // the pyramid, behind walls too).
+  explore::ViewMode marking = explore::ViewMode::kVisibility;
+  explore::VisibleMarkingConfig visible;
+  explore::NbvConfig nbv;
+  double grid_update_hz = 10.0;
+  // Eq. (4) around the planning height: the robot's body (0.05-0.5 m) with a margin.
+  double d_des_m = 0.35;
+  double alpha_z = 0.7;
+  double other_robot_radius_m = 0.6;
+  PlannerKind planner = PlannerKind::kLazyPrmStar;
+  int roadmap_vertices = 1500;
+  plan::BSplineSmootherConfig smoother;
+  plan::PathTrackerConfig tracker;  // paper: 20 Hz, 0.4 m/s
+  double turn_rate_rps = 0.8;       // turning on the spot (look-around, final yaw)
+  double yaw_tolerance_rad = 0.15;
+  double t_go_margin_s = 3.0;  // added to the expected travel time of a view
+  int max_failed_views = 8;    // consecutive failures (each followed by a turn) before giving up
+  [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+enum class AgentActivity : std::uint8_t { kLookingAround, kFollowing, kTurning, kIdle, kDone };
+
+struct NbvRecord {
+  double time_s = 0.0;
+  explore::NbvResult result;
+};
+
+class ExplorerAgent {
+ public:
+  // `box_world` is the box to explore, the only prior; `T_robot_camera` the depth camera on
+  // the robot (z up, x forward). Throws InputError for an invalid config or box.
+  ExplorerAgent(RobotId id, const Aabb& box_world, const Transform& T_robot_camera,
+                const ExplorerAgentConfig& config);
+  ~ExplorerAgent();
+  ExplorerAgent(const ExplorerAgent&) = delete;
+  ExplorerAgent& operator=(const ExplorerAgent&) = delete;
+
+  // The robot's pose as its odometry estimates it (world frame, on the floor at floor_z_m).
+  void onOdometry(double time_s, const sim::Pose2d& pose_world, double floor_z_m = 0.0);
+  // A depth image taken at the last odometry pose.
+  void onDepth(double time_s, const DepthImage& depth, const PinholeIntrinsics& intrinsics);
+  // A message from another robot. Damaged payloads are counted and dropped.
+  void onMessage(const AgentMessage& message);
+  // Runs the due tasks at `time_s` and returns the velocity command until the next step.
+  [[nodiscard]] sim::Velocity step(double time_s);
+  // Messages to send (patches, grids, positions), oldest first; empties the outbox.
+  [[nodiscard]] std::vector<AgentMessage> takeOutbox();
+
+  [[nodiscard]] RobotId id() const { return id_; }
+  [[nodiscard]] const explore::ExplorationGrid& grid() const { return grid_; }
+  [[nodiscard]] const manifold::ManifoldMap& map() const { return map_; }
+  [[nodiscard]] AgentActivity activity() const { return activity_; }
+  [[nodiscard]] bool done() const { return activity_ == AgentActivity::kDone; }
+  [[nodiscard]] const std::string& doneReason() const { return done_reason_; }
+  [[nodiscard]] const std::vector<NbvRecord>& nbvLog() const { return nbv_log_; }
+  [[nodiscard]] const std::vector<Vec3d>& currentPath() const { return path_; }
+  [[nodiscard]] std::size_t droppedMessages() const { return dropped_messages_; }
+  [[nodiscard]] const ExplorerAgentConfig& config() const { return config_; }
+
+ private:
+  [[nodiscard]] Transform T_world_camera() const;
+  [[nodiscard]] bool planningFree(const Vec3d& p_world) const;
+  void updateGrid();
+  void updateOccupancy();
+  void planNextView(double time_s);
+  [[nodiscard]] bool pathBlocked() const;
+  void shareGrid(double time_s);
+  void finish(const std::string& reason);
+
+  RobotId id_;
+  ExplorerAgentConfig config_;
+  Transform T_robot_camera_;
+  manifold::ManifoldMap map_;
+  std::unique_ptr<query::ObstacleQuery> query_;
+  explore::ExplorationGrid grid_;
+  std::unique_ptr<plan::PathPlanner> planner_;
+  plan::BSplineSmoother smoother_;
+  plan::PathTracker tracker_;
+
+  sim::Pose2d pose_{};
+  double floor_z_m_ = 0.0;
+  bool have_pose_ = false;
+  std::optional<DepthImage> pending_depth_;
+  PinholeIntrinsics pending_intrinsics_{};
+  Transform pending_T_world_camera_ = Transform::Identity();
+  std::map<RobotId, RobotPosition> others_;
+
+  AgentActivity activity_ = AgentActivity::kLookingAround;
+  double look_turned_rad_ = 0.0;
+  double look_goal_rad_ = 2.0 * 3.14159265358979323846;
+  double last_yaw_rad_ = 0.0;
+  double target_yaw_rad_ = 0.0;
+  double view_deadline_s_ = 0.0;
+  double next_grid_update_s_ = 0.0;
+  int failed_views_ = 0;
+  std::vector<Vec3d> path_;
+  std::vector<NbvRecord> nbv_log_;
+  std::vector<AgentMessage> outbox_;
+  std::uint64_t grid_sent_generation_ = 0;
+  std::size_t dropped_messages_ = 0;
+  std::string done_reason_;
+};
+
+[[nodiscard]] std::unique_ptr<plan::PathPlanner> makePlanner(PlannerKind kind,
+                                                             const plan::LazyPrmConfig& space,
+                                                             double grid_resolution_m,
+                                                             plan::PositionValidityFn validity);
+
+}  // namespace hobos::agent

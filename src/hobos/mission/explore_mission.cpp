@@ -1,0 +1,274 @@
+#include "hobos/mission/explore_mission.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "hobos/core/error.h"
+#include "hobos/explore/cell_status.h"
+#include "hobos/explore/sensor_marking.h"
+#include "hobos/io/world_file.h"
+#include "hobos/sim/ray_caster.h"
+#include "hobos/sim/sim_clock.h"
+
+namespace hobos::mission {
+
+namespace {
+
+// The camera frame (x right, y down, z forward) in the robot frame (x forward, z up), at the
+// camera's height.
+Transform robotFromCamera(double height_m) {
+  Transform T = Transform::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T.translation() = Vec3d(0, 0, height_m);
+  return T;
+}
+
+// Cells whose centre is inside a solid (odd crossings towards +x, +y and +z, two of three
+// agreeing): never observable.
+std::vector<char> solidCells(const explore::ExplorationGrid& grid, const sim::RayCaster& caster,
+                             const Aabb& bounds) {
+  std::vector<char> solid(grid.numCells(), 0);
+  const double far = (bounds.max - bounds.min).norm() + 10.0;
+  tbb::parallel_for(std::size_t{0}, grid.numCells(), [&](std::size_t id) {
+    const Vec3d c = grid.centerOf(grid.cellAt(explore::CellId(id)));
+    int odd = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      odd += caster.countCrossings(c, c + Vec3d::Unit(axis) * far, 1000) % 2;
+    solid[id] = odd >= 2;
+  });
+  return solid;
+}
+
+std::vector<sim::RobotStart> randomStarts(const sim::World& world, const sim::RayCaster& caster,
+                                          const sim::WorldMesh& mesh, int count, double radius_m,
+                                          std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Aabb& box = world.explore_box;
+  std::uniform_real_distribution<double> ux(box.min.x() + 0.5, box.max.x() - 0.5);
+  std::uniform_real_distribution<double> uy(box.min.y() + 0.5, box.max.y() - 0.5);
+  std::uniform_real_distribution<double> uyaw(-M_PI, M_PI);
+  std::vector<sim::RobotStart> starts;
+  for (int tries = 0; tries < 100000 && int(starts.size()) < count; ++tries) {
+    sim::RobotStart s;
+    s.name = "robot" + std::to_string(starts.size());
+    s.position_world = Vec3d(
+        ux(rng), uy(rng),
+        world.robot_starts.empty() ? box.min.z() : world.robot_starts.front().position_world.z());
+    s.yaw_rad = uyaw(rng);
+    if (!io::robotStartProblem(caster, mesh, s, radius_m + 0.3).empty()) continue;
+    bool apart = true;
+    for (const auto& o : starts) apart &= (o.position_world - s.position_world).norm() > 1.5;
+    if (apart) starts.push_back(s);
+  }
+  if (int(starts.size()) < count)
+    throw InputError("world '" + world.name + "': could not place " + std::to_string(count) +
+                     " robots at random free starts in the box");
+  return starts;
+}
+
+}  // namespace
+
+bool ExploreMissionConfig::isValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  std::string inner;
+  if (robots < 1) return fail("at least one robot");
+  if (!agent.isValid(&inner)) return fail("agent: " + inner);
+  if (!(depth_hz > 0.0) || !(control_hz >= depth_hz)) return fail("rates: 0 < depth <= control");
+  if (!(stop_coverage > 0.0 && stop_coverage <= 1.0)) return fail("stop_coverage in (0, 1]");
+  if (!(max_time_s > 0.0)) return fail("max_time_s must be > 0");
+  if (!(coverage_period_s > 0.0)) return fail("coverage_period_s must be > 0");
+  if (!camera.isValid(&inner)) return fail("camera: " + inner);
+  if (!robot.isValid(&inner)) return fail("robot: " + inner);
+  if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
+  return true;
+}
+
+ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMissionConfig& config,
+                                       const ExploreProgress& progress) {
+  std::string error;
+  if (!config.isValid(&error)) throw InputError("invalid exploration mission: " + error);
+  const Aabb& box = world.explore_box;
+  if (box.empty()) throw InputError("world '" + world.name + "' has no box to explore");
+  const auto wall_start = std::chrono::steady_clock::now();
+  const sim::WorldMesh seen_world = sim::meshWithObjects(world);
+  const sim::RayCaster caster(seen_world);
+
+  std::vector<sim::RobotStart> starts;
+  if (config.random_starts) {
+    starts = randomStarts(world, caster, seen_world, config.robots, config.robot.footprint_radius_m,
+                          config.seed);
+  } else {
+    if (int(world.robot_starts.size()) < config.robots)
+      throw InputError("world '" + world.name + "' has " +
+                       std::to_string(world.robot_starts.size()) + " robot starts, " +
+                       std::to_string(config.robots) + " robots asked for");
+    starts.assign(world.robot_starts.begin(), world.robot_starts.begin() + config.robots);
+  }
+  for (const sim::RobotStart& s : starts) {
+    if (!box.contains(s.position_world))
+      throw InputError("robot '" + s.name + "' starts outside the box to explore");
+    if (const std::string problem =
+            io::robotStartProblem(caster, seen_world, s, config.robot.footprint_radius_m);
+        !problem.empty())
+      throw InputError(problem);
+  }
+
+  struct Robot {
+    sim::DiffDriveRobot body;
+    sim::DriftingOdometry odometry;
+    sim::DepthCamera camera;
+    std::unique_ptr<agent::ExplorerAgent> agent;
+  };
+  const Transform T_robot_camera = robotFromCamera(config.robot.camera_height_m);
+  agent::ExplorerAgentConfig agent_config = config.agent;
+  agent_config.nbv.view_height_m = starts.front().position_world.z() + config.robot.camera_height_m;
+  ExploreMissionResult result;
+  result.world = world.name;
+  result.strategy =
+      config.agent.nbv.strategy == explore::ExploreStrategy::kNextBestView ? "nbv" : "nearest";
+  std::vector<Robot> robots;
+  for (int i = 0; i < config.robots; ++i) {
+    const sim::RobotStart& s = starts[std::size_t(i)];
+    const sim::Pose2d start{s.position_world.x(), s.position_world.y(), s.yaw_rad};
+    sim::DiffDriveConfig body = config.robot;
+    body.floor_z_m = s.position_world.z();
+    sim::DepthCameraConfig camera = config.camera;
+    camera.seed = config.seed * 7919 + std::uint64_t(i);
+    robots.push_back(Robot{
+        sim::DiffDriveRobot(body, start),
+        sim::DriftingOdometry(
+            config.map_with_true_poses ? sim::OdometryConfig::exact() : config.odometry,
+            config.seed * 1000 + std::uint64_t(i), start),
+        sim::DepthCamera(camera),
+        std::make_unique<agent::ExplorerAgent>(RobotId(i), box, T_robot_camera, agent_config)});
+    ExplorerRun run;
+    run.name = s.name.empty() ? "robot" + std::to_string(i) : s.name;
+    run.start = start;
+    result.robots.push_back(std::move(run));
+  }
+
+  // Ground truth: the cells the cameras really saw (true poses), of the observable ones.
+  explore::ExplorationGrid truth(robots.front().agent->grid().config());
+  const std::vector<char> solid = solidCells(truth, caster, seen_world.bounds());
+  result.box_cells = truth.numCells();
+  result.observable_cells =
+      result.box_cells - std::size_t(std::count(solid.begin(), solid.end(), 1));
+  const auto coverage = [&](double time_s) {
+    CoverageSample s;
+    s.time_s = time_s;
+    std::size_t explored = 0, seen = 0;
+    for (std::size_t id = 0; id < truth.numCells(); ++id) {
+      bool any = false;
+      for (const Robot& r : robots)
+        any = any || (r.agent->grid().status(explore::CellId(id)) & explore::kExploredBit);
+      explored += any;
+      seen += !solid[id] && truth.isExplored(truth.cellAt(explore::CellId(id)));
+    }
+    s.grid = double(explored) / double(result.box_cells);
+    s.truth = result.observable_cells ? double(seen) / double(result.observable_cells) : 0.0;
+    return s;
+  };
+
+  sim::SimClock clock(sim::SimClockConfig{std::int64_t(std::llround(1e9 / config.control_hz))});
+  sim::Rate depth_rate = clock.rate(config.depth_hz);
+  sim::Rate coverage_rate = clock.rate(1.0 / config.coverage_period_s);
+  const double dt = clock.step_s();
+  std::vector<agent::AgentMessage> in_flight;
+  std::vector<DepthImage> depths(robots.size());
+  while (true) {
+    const double now = clock.now_s();
+    // Deliver what was sent during the last step (ideal link: everything, to everyone).
+    for (const agent::AgentMessage& m : in_flight) {
+      ++result.messages[std::size_t(m.kind)];
+      result.message_bytes += m.payload.size();
+      for (Robot& r : robots) r.agent->onMessage(m);
+    }
+    in_flight.clear();
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      Robot& r = robots[i];
+      r.agent->onOdometry(now, r.odometry.estimate(), r.body.config().floor_z_m);
+    }
+    if (depth_rate.due(clock.tick())) {
+      tbb::parallel_for(std::size_t{0}, robots.size(), [&](std::size_t i) {
+        Robot& r = robots[i];
+        const Transform T_world_camera =
+            sim::toTransform(r.body.pose(), r.body.config().floor_z_m) * T_robot_camera;
+        depths[i] = r.camera.render(caster, T_world_camera, clock.tick());
+        r.agent->onDepth(now, depths[i], r.camera.intrinsics());
+      });
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        const Robot& r = robots[i];
+        explore::markVisible(
+            truth, depths[i], r.camera.intrinsics(),
+            sim::toTransform(r.body.pose(), r.body.config().floor_z_m) * T_robot_camera,
+            config.agent.visible);
+      }
+    }
+    bool all_done = true;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      Robot& r = robots[i];
+      ExplorerRun& run = result.robots[i];
+      const double z = r.body.config().floor_z_m;
+      run.true_trajectory.push_back({now, r.body.T_world_base()});
+      run.estimated_trajectory.push_back({now, r.odometry.T_world_robot(z)});
+      const std::size_t views_before = r.agent->nbvLog().size();
+      const sim::Velocity command = run.collided ? sim::Velocity{} : r.agent->step(now);
+      for (std::size_t k = views_before; k < r.agent->nbvLog().size(); ++k)
+        run.nbv_times_s.push_back(r.agent->nbvLog()[k].result.total_time_s);
+      for (agent::AgentMessage& m : r.agent->takeOutbox()) in_flight.push_back(std::move(m));
+      all_done = all_done && (r.agent->done() || run.collided);
+      const sim::StepResult step = r.body.step(dt, command, caster);
+      r.odometry.update(step.delta);
+      run.distance_m += step.distance_m;
+      run.collided = run.collided || step.collided;
+    }
+    clock.advance();
+    if (coverage_rate.due(clock.tick()) || all_done) {
+      result.coverage.push_back(coverage(clock.now_s()));
+      const CoverageSample& last = result.coverage.back();
+      if (progress) progress(last.time_s, last.grid);
+      if (last.grid >= config.stop_coverage) {
+        result.stop_time_s = last.time_s;
+        result.end_reason = "grid coverage reached " +
+                            std::to_string(int(std::lround(100.0 * config.stop_coverage))) + "%";
+        break;
+      }
+    }
+    if (all_done) {
+      result.end_reason = "every robot stopped exploring";
+      break;
+    }
+    if (clock.now_s() >= config.max_time_s) {
+      result.end_reason = "time limit reached";
+      break;
+    }
+  }
+  result.sim_time_s = clock.now_s();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    ExplorerRun& run = result.robots[i];
+    const agent::ExplorerAgent& a = *robots[i].agent;
+    run.done_reason = a.doneReason();
+    run.dropped_messages = a.droppedMessages();
+    for (const agent::NbvRecord& r : a.nbvLog())
+      (r.result.found ? run.views_planned : run.views_failed)++;
+    run.mesh = a.map().mesh();
+  }
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    // The merged map: every robot's own patches once, in its colour.
+    const agent::ExplorerAgent& a = *robots[i].agent;
+    for (const auto& [key, patch] : a.map().privateMap().patches())
+      manifold::appendMesh(result.merged_mesh, manifold::worldMesh(*patch));
+  }
+  return result;
+}
+
+}  // namespace hobos::mission

@@ -1,0 +1,86 @@
+#pragma once
+// The exploration mission of paper 000, Section V-C: N robots explore the world's box
+// together, each running its own ExplorerAgent on what its sensors and odometry give it and
+// what the others send (over an ideal in-process link for now), until the team's grid
+// coverage reaches the stop level (paper: 90%) or a time limit. Coverage is measured two
+// ways: as the grids count it (the paper's metric: explored cells of the box), and against
+// ground truth (the part of the box's observable cells, those not inside solid objects,
+// that some camera really saw, marked with the true poses).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hobos/agent/explorer_agent.h"
+#include "hobos/core/mesh.h"
+#include "hobos/mission/sim_mission.h"
+#include "hobos/sim/depth_camera.h"
+#include "hobos/sim/diff_drive.h"
+#include "hobos/sim/odometry.h"
+#include "hobos/sim/world.h"
+
+namespace hobos::mission {
+
+struct ExploreMissionConfig {
+  int robots = 3;
+  agent::ExplorerAgentConfig agent;
+  double depth_hz = 5.0;     // paper: depth at 5 Hz
+  double control_hz = 20.0;  // paper: control at 20 Hz
+  double stop_coverage = 0.9;
+  double max_time_s = 900.0;
+  // Starts: the world's (first `robots` of them), or random free poses in the box.
+  bool random_starts = false;
+  std::uint64_t seed = 1;
+  bool map_with_true_poses = false;
+  sim::DepthCameraConfig camera;
+  sim::DiffDriveConfig robot;
+  sim::OdometryConfig odometry;
+  double coverage_period_s = 1.0;
+  [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+struct CoverageSample {
+  double time_s = 0.0;
+  double grid = 0.0;   // explored cells of the box, union of the robots' grids
+  double truth = 0.0;  // observable cells seen, against ground truth
+};
+
+struct ExplorerRun {
+  std::string name;
+  sim::Pose2d start;
+  double distance_m = 0.0;  // true path length driven
+  std::vector<StampedPose> true_trajectory, estimated_trajectory;
+  std::vector<double> nbv_times_s;  // wall time of each next-best-view computation
+  int views_planned = 0, views_failed = 0;
+  bool collided = false;
+  std::string done_reason;  // empty while exploring
+  std::size_t dropped_messages = 0;
+  TriangleMesh mesh;  // its whole map (private and public patches), world frame
+};
+
+struct ExploreMissionResult {
+  std::string world;
+  std::string strategy;
+  std::vector<ExplorerRun> robots;
+  std::vector<CoverageSample> coverage;
+  double stop_time_s = -1.0;  // when the grid coverage reached the stop level (-1: never)
+  std::string end_reason;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::size_t box_cells = 0, observable_cells = 0;
+  std::size_t messages[4] = {0, 0, 0, 0};  // by agent::MessageKind
+  std::size_t message_bytes = 0;
+  TriangleMesh merged_mesh;  // every robot's private patches, coloured by robot
+};
+
+using ExploreProgress = std::function<void(double sim_time_s, double grid_coverage)>;
+
+// Throws InputError when the world or config does not allow the mission (a box that does
+// not contain the robots, a start in collision, too few starts).
+[[nodiscard]] ExploreMissionResult runExploreMission(const sim::World& world,
+                                                     const ExploreMissionConfig& config,
+                                                     const ExploreProgress& progress = {});
+
+}  // namespace hobos::mission

@@ -1,0 +1,94 @@
+#include "hobos/mission/explore_outputs.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "hobos/io/atomic_file.h"
+#include "hobos/io/ply_writer.h"
+#include "hobos/io/trajectory_file.h"
+
+namespace hobos::mission {
+
+namespace {
+
+std::vector<std::pair<double, Transform>> asPairs(const std::vector<StampedPose>& poses) {
+  std::vector<std::pair<double, Transform>> out;
+  out.reserve(poses.size());
+  for (const StampedPose& p : poses) out.emplace_back(p.time_s, p.T_world_robot);
+  return out;
+}
+
+}  // namespace
+
+std::pair<double, double> medianAndMax(std::vector<double> values) {
+  if (values.empty()) return {0.0, 0.0};
+  std::sort(values.begin(), values.end());
+  return {values[values.size() / 2], values.back()};
+}
+
+void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionResult& result,
+                         const ExploreMissionConfig& config) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  nlohmann::json robots = nlohmann::json::array();
+  std::vector<double> all_nbv;
+  for (const ExplorerRun& run : result.robots) {
+    const fs::path robot_dir = dir / run.name;
+    fs::create_directories(robot_dir);
+    io::writePly(robot_dir / "map.ply", run.mesh);
+    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", asPairs(run.true_trajectory));
+    io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
+                           asPairs(run.estimated_trajectory));
+    const auto [median, max] = medianAndMax(run.nbv_times_s);
+    all_nbv.insert(all_nbv.end(), run.nbv_times_s.begin(), run.nbv_times_s.end());
+    robots.push_back({{"name", run.name},
+                      {"start", {run.start.x_m, run.start.y_m, run.start.yaw_rad}},
+                      {"distance_m", run.distance_m},
+                      {"views_planned", run.views_planned},
+                      {"views_failed", run.views_failed},
+                      {"nbv_time_median_s", median},
+                      {"nbv_time_max_s", max},
+                      {"collided", run.collided},
+                      {"stopped_because", run.done_reason},
+                      {"dropped_messages", run.dropped_messages}});
+  }
+  io::writePly(dir / "map.ply", result.merged_mesh);
+  std::ostringstream csv;
+  csv << "time_s,grid_coverage,truth_coverage\n";
+  for (const CoverageSample& s : result.coverage)
+    csv << s.time_s << "," << s.grid << "," << s.truth << "\n";
+  const std::string text = csv.str();
+  io::writeFileAtomically(dir / "coverage.csv", [&](std::ostream& out) { out << text; });
+  const auto [nbv_median, nbv_max] = medianAndMax(all_nbv);
+  const CoverageSample last = result.coverage.empty() ? CoverageSample{} : result.coverage.back();
+  const nlohmann::json metrics = {
+      {"world", result.world},
+      {"strategy", result.strategy},
+      {"robots", robots},
+      {"stop_coverage", config.stop_coverage},
+      {"time_to_stop_coverage_s",
+       result.stop_time_s >= 0.0 ? nlohmann::json(result.stop_time_s) : nlohmann::json(nullptr)},
+      {"ended_because", result.end_reason},
+      {"final_grid_coverage", last.grid},
+      {"final_truth_coverage", last.truth},
+      {"box_cells", result.box_cells},
+      {"observable_cells", result.observable_cells},
+      {"grid_cell_m", config.agent.grid_cell_m},
+      {"marking", config.agent.marking == explore::ViewMode::kFrustum ? "frustum" : "visibility"},
+      {"nbv_time_median_s", nbv_median},
+      {"nbv_time_max_s", nbv_max},
+      {"messages",
+       {{"patches", result.messages[std::size_t(agent::MessageKind::kPatch)]},
+        {"grids", result.messages[std::size_t(agent::MessageKind::kGrid)]},
+        {"positions", result.messages[std::size_t(agent::MessageKind::kPosition)]},
+        {"bytes", result.message_bytes}}},
+      {"mapped_with", config.map_with_true_poses ? "true poses" : "odometry"},
+      {"sim_time_s", result.sim_time_s},
+      {"wall_time_s", result.wall_time_s},
+  };
+  io::writeFileAtomically(dir / "metrics.json",
+                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+}
+
+}  // namespace hobos::mission
