@@ -289,7 +289,8 @@ struct ExploreOptions {
   std::uint64_t seed = 1;
   int robots = 3;
   std::string strategy = "nbv";
-  std::string marking = "visibility";
+  std::string marking = "frustum";
+  bool stop_on_truth = false;
   std::string planner = "lazy-prm-star";
   bool random_starts = false;
   bool true_poses = false;
@@ -320,7 +321,8 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
       ->check(CLI::IsMember({"nbv", "nearest"}))
       ->capture_default_str();
   cmd->add_option("--marking", o.marking,
-                  "visibility (cells the depth rays crossed) or frustum (the paper's rule)")
+                  "frustum (the paper's rule: every cell in the sensor's pyramid) or visibility "
+                  "(only the cells the depth rays crossed)")
       ->check(CLI::IsMember({"visibility", "frustum"}))
       ->capture_default_str();
   cmd->add_option("--planner", o.planner, "lazy-prm-star, ompl-lazy-prm-star or grid-astar")
@@ -331,6 +333,9 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
   cmd->add_option("--stop-coverage", o.stop_coverage, "Grid coverage that ends the mission")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  cmd->add_flag("--stop-on-truth", o.stop_on_truth,
+                "Stop on the ground-truth coverage instead of the grids' (for --marking "
+                "visibility, whose grids never count the inside of objects)");
   cmd->add_option("--max-time", o.max_time_s, "Time limit in simulated seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -351,6 +356,7 @@ int runExplore(const ExploreOptions& o) {
   config.random_starts = o.random_starts;
   config.map_with_true_poses = o.true_poses;
   config.stop_coverage = o.stop_coverage;
+  config.stop_on_truth = o.stop_on_truth;
   config.max_time_s = o.max_time_s;
   config.agent.nbv.beta_per_m = o.beta;
   config.agent.nbv.strategy = o.strategy == "nbv" ? explore::ExploreStrategy::kNextBestView

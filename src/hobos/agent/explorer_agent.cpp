@@ -194,10 +194,25 @@ void ExplorerAgent::updateOccupancy() {
     }
 }
 
+// The rest of the path runs into what the map now shows (Eq. (4)) or leaves free space.
 bool ExplorerAgent::pathBlocked() const {
-  for (const Vec3d& p : path_)
-    if (!planningFree(Vec3d(p.x(), p.y(), config_.nbv.plane_height_m))) return true;
+  const Eigen::Vector2d here(pose_.x_m, pose_.y_m);
+  bool ahead = false;
+  for (const Vec3d& p : path_) {
+    ahead = ahead || (p.head<2>() - here).norm() < 0.3;
+    if (!ahead) continue;
+    const Vec3d q(p.x(), p.y(), config_.nbv.plane_height_m);
+    if (!planningFree(q) || query_->inCollision(q, config_.d_des_m, config_.alpha_z)) return true;
+  }
   return false;
+}
+
+bool ExplorerAgent::viewObsolete() const {
+  if (config_.replan_below_utility_fraction <= 0.0 || view_utility_cells_ == 0) return false;
+  if (config_.nbv.strategy != explore::ExploreStrategy::kNextBestView) return false;
+  const std::size_t left = explore::countUnexploredVisible(
+      grid_, view_eye_world_, target_yaw_rad_, config_.frustum, id_, config_.nbv.utility_mode);
+  return double(left) < config_.replan_below_utility_fraction * double(view_utility_cells_);
 }
 
 void ExplorerAgent::shareGrid(double time_s) {
@@ -235,25 +250,31 @@ void ExplorerAgent::planNextView(double time_s) {
     start = found;
   }
   NbvRecord record{time_s, explore::computeNextBestView(grid_, id_, start, config_.frustum,
-                                                        *planner_, config_.nbv)};
+                                                        *planner_, config_.nbv, blacklist_)};
   const explore::NbvResult& nbv = record.result;
   nbv_log_.push_back(record);
-  if (!nbv.found) {
+  const std::size_t gained =
+      grid_.numExplored() - std::min(grid_.numExplored(), explored_at_last_view_);
+  explored_at_last_view_ = grid_.numExplored();
+  if (!nbv.found || (nbv_log_.size() > 1 && gained < config_.min_progress_cells)) {
     if (grid_.numBorder() == 0) {
       finish("no frontier left");
       return;
     }
     if (++failed_views_ >= config_.max_failed_views) {
-      finish(nbv.why_not + " (" + std::to_string(failed_views_) + " times)");
+      finish((nbv.found ? std::string("no progress") : nbv.why_not) + " in " +
+             std::to_string(failed_views_) + " views in a row");
       return;
     }
+  }
+  if (!nbv.found) {
     // Look around a quarter turn and try again.
     activity_ = AgentActivity::kLookingAround;
     look_turned_rad_ = 0.0;
     look_goal_rad_ = 0.5 * std::numbers::pi;
     return;
   }
-  failed_views_ = 0;
+  if (gained >= config_.min_progress_cells) failed_views_ = 0;
   std::vector<Vec3d> raw = nbv.path_world;
   if ((raw.front() - Vec3d(pose_.x_m, pose_.y_m, raw.front().z())).norm() > 1e-6)
     raw.insert(raw.begin(), Vec3d(pose_.x_m, pose_.y_m, raw.front().z()));
@@ -272,7 +293,17 @@ void ExplorerAgent::planNextView(double time_s) {
   const std::vector<Vec3i> intended = explore::cellsVisibleFrom(
       grid_, eye, nbv.view.yaw_rad, config_.frustum, id_, config_.nbv.utility_mode);
   grid_.setIntentions(id_, intended);
+  view_eye_world_ = eye;  // also the blacklisted position, if it brings nothing
+  view_utility_cells_ = nbv.view.utility_cells;
   shareGrid(time_s);
+}
+
+// The view was reached (or its time is up): one that brought no progress is not chosen
+// again.
+void ExplorerAgent::endView() {
+  if (grid_.numExplored() < explored_at_last_view_ + config_.min_progress_cells)
+    blacklist_.push_back(view_eye_world_);
+  activity_ = AgentActivity::kIdle;
 }
 
 sim::Velocity ExplorerAgent::step(double time_s) {
@@ -283,10 +314,12 @@ sim::Velocity ExplorerAgent::step(double time_s) {
   if (time_s >= next_grid_update_s_) {
     updateGrid();
     next_grid_update_s_ = time_s + 1.0 / config_.grid_update_hz;
-    if (activity_ == AgentActivity::kFollowing && pathBlocked()) activity_ = AgentActivity::kIdle;
+    if ((activity_ == AgentActivity::kFollowing || activity_ == AgentActivity::kTurning) &&
+        (viewObsolete() || (activity_ == AgentActivity::kFollowing && pathBlocked())))
+      activity_ = AgentActivity::kIdle;
   }
   if (activity_ == AgentActivity::kFollowing || activity_ == AgentActivity::kTurning) {
-    if (time_s >= view_deadline_s_) activity_ = AgentActivity::kIdle;  // t_go elapsed
+    if (time_s >= view_deadline_s_) endView();  // t_go elapsed
   }
   if (activity_ == AgentActivity::kIdle) planNextView(time_s);
   switch (activity_) {
@@ -305,7 +338,7 @@ sim::Velocity ExplorerAgent::step(double time_s) {
     case AgentActivity::kTurning: {
       const double error = sim::wrapAngle(target_yaw_rad_ - pose_.yaw_rad);
       if (std::abs(error) <= config_.yaw_tolerance_rad) {
-        activity_ = AgentActivity::kIdle;
+        endView();  // reached
         return {};
       }
       return {0.0, std::clamp(2.0 * error, -config_.turn_rate_rps, config_.turn_rate_rps)};

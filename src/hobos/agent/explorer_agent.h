@@ -37,9 +37,9 @@ struct ExplorerAgentConfig {
   manifold::PrivateMapConfig map;  // paper: 5 cm voxels, d_max 0.5 m, 3 m / 90 degree patches
   double grid_cell_m = 0.2;
   explore::SensorFrustum frustum;  // the depth camera's pyramid
-  // kVisibility: only cells the depth rays crossed; kFrustum: the paper's rule (every cell in
-  // the pyramid, behind walls too).
-  explore::ViewMode marking = explore::ViewMode::kVisibility;
+  // kFrustum: the paper's rule (every cell in the pyramid, behind walls too); kVisibility:
+  // only the cells the depth rays crossed.
+  explore::ViewMode marking = explore::ViewMode::kFrustum;
   explore::VisibleMarkingConfig visible;
   explore::NbvConfig nbv;
   double grid_update_hz = 10.0;
@@ -51,10 +51,17 @@ struct ExplorerAgentConfig {
   int roadmap_vertices = 1500;
   plan::BSplineSmootherConfig smoother;
   plan::PathTrackerConfig tracker;  // paper: 20 Hz, 0.4 m/s
-  double turn_rate_rps = 0.8;       // turning on the spot (look-around, final yaw)
+  double turn_rate_rps = 1.2;       // turning on the spot (look-around, final yaw)
   double yaw_tolerance_rad = 0.15;
   double t_go_margin_s = 3.0;  // added to the expected travel time of a view
-  int max_failed_views = 8;    // consecutive failures (each followed by a turn) before giving up
+  // A new view is also planned when the current one would see less than this fraction of
+  // the unexplored cells it was chosen for (others or the way there saw them); 0: only when
+  // t_go has elapsed, the view is reached or its path is blocked, as in the paper.
+  double replan_below_utility_fraction = 0.3;
+  // Giving up: after this many consecutive views that failed, or that came after fewer than
+  // min_progress_cells newly explored cells since the view before.
+  int max_failed_views = 8;
+  std::size_t min_progress_cells = 10;
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
 
@@ -103,7 +110,9 @@ class ExplorerAgent {
   void updateGrid();
   void updateOccupancy();
   void planNextView(double time_s);
+  void endView();
   [[nodiscard]] bool pathBlocked() const;
+  [[nodiscard]] bool viewObsolete() const;
   void shareGrid(double time_s);
   void finish(const std::string& reason);
 
@@ -133,6 +142,10 @@ class ExplorerAgent {
   double view_deadline_s_ = 0.0;
   double next_grid_update_s_ = 0.0;
   int failed_views_ = 0;
+  std::size_t explored_at_last_view_ = 0;
+  std::vector<Vec3d> blacklist_;  // views reached without progress
+  std::size_t view_utility_cells_ = 0;
+  Vec3d view_eye_world_ = Vec3d::Zero();
   std::vector<Vec3d> path_;
   std::vector<NbvRecord> nbv_log_;
   std::vector<AgentMessage> outbox_;

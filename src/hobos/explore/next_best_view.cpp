@@ -1,5 +1,6 @@
 #include "hobos/explore/next_best_view.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -34,6 +35,8 @@ bool NbvConfig::isValid(std::string* error) const {
     return fail("candidate_spacing_m must be >= 0");
   if (!(min_distance_m >= 0.0) || !std::isfinite(min_distance_m))
     return fail("min_distance_m must be >= 0");
+  if (!(blacklist_radius_m >= 0.0) || !std::isfinite(blacklist_radius_m))
+    return fail("blacklist_radius_m must be >= 0");
   if (!(budget.first_goal_s >= 0.0) || !(budget.per_goal_s >= 0.0))
     return fail("the planning budget must be >= 0");
   return true;
@@ -69,7 +72,8 @@ std::vector<Vec3d> frontierCandidates(const ExplorationGrid& grid, const NbvConf
 
 NbvResult computeNextBestView(const ExplorationGrid& grid, RobotId robot,
                               const Vec3d& position_world, const SensorFrustum& frustum,
-                              plan::PathPlanner& planner, const NbvConfig& config) {
+                              plan::PathPlanner& planner, const NbvConfig& config,
+                              std::span<const Vec3d> blacklist_world) {
   std::string error;
   if (!config.isValid(&error)) throw InputError("NBV config: " + error);
   const auto t0 = Clock::now();
@@ -77,8 +81,14 @@ NbvResult computeNextBestView(const ExplorationGrid& grid, RobotId robot,
   result.frontier_cells = grid.numBorder();
   const Vec3d start(position_world.x(), position_world.y(), config.plane_height_m);
   std::vector<Vec3d> goals;
+  const auto blacklisted = [&](const Vec3d& g) {
+    return std::any_of(blacklist_world.begin(), blacklist_world.end(), [&](const Vec3d& b) {
+      return (g - b).head<2>().norm() < config.blacklist_radius_m;
+    });
+  };
   for (const Vec3d& g : frontierCandidates(grid, config)) {
-    if ((g - start).head<2>().norm() >= config.min_distance_m) goals.push_back(g);
+    if ((g - start).head<2>().norm() >= config.min_distance_m && !blacklisted(g))
+      goals.push_back(g);
   }
   result.candidates = goals.size();
   if (goals.empty()) {

@@ -9,6 +9,7 @@
 // The planner's validity function is the caller's (the agent's: explored, not occupied, at
 // the robot's height), as are the other robots in it.
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,8 @@ struct NbvConfig {
   // changes nothing in the frustum model.
   double min_distance_m = 0.3;
   std::size_t min_utility_cells = 4;  // views that would see fewer new cells are not taken
-  plan::PlanBudget budget;            // paper: 1 s for the first goal, 1 ms for the others
+  double blacklist_radius_m = 0.5;
+  plan::PlanBudget budget;  // paper: 1 s for the first goal, 1 ms for the others
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
 
@@ -63,11 +65,14 @@ struct NbvResult {
 };
 
 // Algorithm 2 for robot `robot` at `position_world`; the planner is asked once for all the
-// candidates. Throws InputError for an invalid config.
+// candidates. Candidates within config.blacklist_radius_m of a `blacklist_world` position
+// (views that were reached without progress, as explore_lite blacklists its goals) are
+// skipped. Throws InputError for an invalid config.
 [[nodiscard]] NbvResult computeNextBestView(const ExplorationGrid& grid, RobotId robot,
                                             const Vec3d& position_world,
                                             const SensorFrustum& frustum,
-                                            plan::PathPlanner& planner, const NbvConfig& config);
+                                            plan::PathPlanner& planner, const NbvConfig& config,
+                                            std::span<const Vec3d> blacklist_world = {});
 
 // The frontier candidates of the grid at the plane height, thinned as the config says.
 [[nodiscard]] std::vector<Vec3d> frontierCandidates(const ExplorationGrid& grid,

@@ -11,6 +11,7 @@
 #include "hobos/explore/cell_status.h"
 #include "hobos/explore/sensor_marking.h"
 #include "hobos/io/world_file.h"
+#include "hobos/sim/mesh_distance.h"
 #include "hobos/sim/ray_caster.h"
 #include "hobos/sim/sim_clock.h"
 
@@ -27,18 +28,19 @@ Transform robotFromCamera(double height_m) {
   return T;
 }
 
-// Cells whose centre is inside a solid (odd crossings towards +x, +y and +z, two of three
-// agreeing): never observable.
-std::vector<char> solidCells(const explore::ExplorationGrid& grid, const sim::RayCaster& caster,
-                             const Aabb& bounds) {
+// Cells whose centre is inside a solid, never observable: behind the closest triangle (the
+// mesh's outward winding; exact for the boxes of generated worlds, whose rooms wind inwards).
+std::vector<char> solidCells(const explore::ExplorationGrid& grid, const sim::WorldMesh& mesh) {
   std::vector<char> solid(grid.numCells(), 0);
-  const double far = (bounds.max - bounds.min).norm() + 10.0;
+  const sim::MeshDistance distance(mesh);
   tbb::parallel_for(std::size_t{0}, grid.numCells(), [&](std::size_t id) {
     const Vec3d c = grid.centerOf(grid.cellAt(explore::CellId(id)));
-    int odd = 0;
-    for (int axis = 0; axis < 3; ++axis)
-      odd += caster.countCrossings(c, c + Vec3d::Unit(axis) * far, 1000) % 2;
-    solid[id] = odd >= 2;
+    const std::optional<sim::ClosestPoint> q = distance.closest(c);
+    if (!q || q->distance_m <= 0.0) return;
+    const auto& t = mesh.triangles[q->triangle];
+    const Vec3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(),
+                v = mesh.vertices[t[2]].cast<double>();
+    solid[id] = (c - q->point_world).dot((b - a).cross(v - a)) < 0.0;
   });
   return solid;
 }
@@ -156,7 +158,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
 
   // Ground truth: the cells the cameras really saw (true poses), of the observable ones.
   explore::ExplorationGrid truth(robots.front().agent->grid().config());
-  const std::vector<char> solid = solidCells(truth, caster, seen_world.bounds());
+  const std::vector<char> solid = solidCells(truth, seen_world);
   result.box_cells = truth.numCells();
   result.observable_cells =
       result.box_cells - std::size_t(std::count(solid.begin(), solid.end(), 1));
@@ -233,10 +235,11 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     if (coverage_rate.due(clock.tick()) || all_done) {
       result.coverage.push_back(coverage(clock.now_s()));
       const CoverageSample& last = result.coverage.back();
-      if (progress) progress(last.time_s, last.grid);
-      if (last.grid >= config.stop_coverage) {
+      if (progress) progress(last.time_s, config.stop_on_truth ? last.truth : last.grid);
+      if ((config.stop_on_truth ? last.truth : last.grid) >= config.stop_coverage) {
         result.stop_time_s = last.time_s;
-        result.end_reason = "grid coverage reached " +
+        result.end_reason = std::string(config.stop_on_truth ? "ground-truth" : "grid") +
+                            " coverage reached " +
                             std::to_string(int(std::lround(100.0 * config.stop_coverage))) + "%";
         break;
       }

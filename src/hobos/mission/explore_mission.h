@@ -29,6 +29,9 @@ struct ExploreMissionConfig {
   double depth_hz = 5.0;     // paper: depth at 5 Hz
   double control_hz = 20.0;  // paper: control at 20 Hz
   double stop_coverage = 0.9;
+  // Which coverage ends the mission: the grids' (the paper's) or the ground truth's (for the
+  // visibility marking, whose grids never count the inside of solid objects).
+  bool stop_on_truth = false;
   double max_time_s = 900.0;
   // Starts: the world's (first `robots` of them), or random free poses in the box.
   bool random_starts = false;
