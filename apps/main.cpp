@@ -10,9 +10,11 @@
 #include <iostream>
 
 #include "hobos/core/error.h"
+#include "hobos/io/atomic_file.h"
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/io/world_file.h"
+#include "hobos/mission/explore_experiment.h"
 #include "hobos/mission/explore_outputs.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/mission/sim_mission.h"
@@ -396,6 +398,97 @@ int runExplore(const ExploreOptions& o) {
   return 0;
 }
 
+struct BenchExploreOptions {
+  std::string world = "carpark";
+  std::uint64_t world_seed = 1;
+  std::vector<int> team_sizes = {1, 2, 3};
+  int runs = 5;
+  std::vector<std::string> strategies = {"nbv", "nearest"};
+  std::string marking = "frustum";
+  double stop_coverage = 0.9;
+  double max_time_s = 900.0;
+  fs::path out = "hobos-bench-explore";
+};
+
+void addBenchCommand(CLI::App& app, BenchExploreOptions& o) {
+  CLI::App* bench = app.add_subcommand("bench", "Experiments that measure HOBOS");
+  bench->require_subcommand(1);
+  CLI::App* cmd = bench->add_subcommand(
+      "explore",
+      "Paper 000's Table I: missions from random starts for each strategy and team size, "
+      "stopped at the stop coverage; writes runs.csv and table.md");
+  cmd->add_option("--world", o.world, "A world generator or a world file (.yaml)")
+      ->capture_default_str();
+  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
+      ->capture_default_str();
+  cmd->add_option("--robots", o.team_sizes, "Team sizes")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--runs", o.runs, "Missions per team size and strategy (seeds 1..runs)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--strategies", o.strategies, "nbv and/or nearest")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"nbv", "nearest"}))
+      ->capture_default_str();
+  cmd->add_option("--marking", o.marking, "frustum (the paper's) or visibility")
+      ->check(CLI::IsMember({"visibility", "frustum"}))
+      ->capture_default_str();
+  cmd->add_option("--stop-coverage", o.stop_coverage, "Grid coverage that ends a mission")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--max-time", o.max_time_s, "Time limit of a mission, simulated seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+}
+
+int runBenchExplore(const BenchExploreOptions& o) {
+  const fs::path world_path(o.world);
+  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
+                               ? io::loadWorldFile(world_path)
+                               : sim::generateWorld(o.world, o.world_seed);
+  mission::ExploreExperimentConfig config;
+  config.team_sizes = o.team_sizes;
+  config.runs = o.runs;
+  config.strategies.clear();
+  for (const std::string& s : o.strategies)
+    config.strategies.push_back(s == "nbv" ? explore::ExploreStrategy::kNextBestView
+                                           : explore::ExploreStrategy::kNearestFrontier);
+  config.mission.stop_coverage = o.stop_coverage;
+  config.mission.max_time_s = o.max_time_s;
+  config.mission.agent.marking =
+      o.marking == "frustum" ? explore::ViewMode::kFrustum : explore::ViewMode::kVisibility;
+  config.mission.stop_on_truth = o.marking == "visibility";
+  fs::create_directories(o.out);
+  std::string csv =
+      "strategy,robots,seed,reached,time_s,distance_per_robot_m,grid_coverage,truth_coverage,"
+      "nbv_median_s,nbv_max_s,collided,end_reason\n";
+  const auto runs = mission::runExploreExperiment(
+      world, config, [&](const mission::ExploreRunSummary& r, int done, int total) {
+        std::printf(
+            "[%d/%d] %s, %d robot(s), seed %llu: %s at %.1f s, %.1f m per robot, truth "
+            "coverage %.3f%s\n",
+            done, total, r.strategy.c_str(), r.robots, static_cast<unsigned long long>(r.seed),
+            r.end_reason.c_str(), r.time_s, r.distance_m, r.truth_coverage,
+            r.collided ? ", a robot collided" : "");
+        std::fflush(stdout);
+        char line[512];
+        std::snprintf(line, sizeof(line), "%s,%d,%llu,%d,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%d,\"%s\"\n",
+                      r.strategy.c_str(), r.robots, static_cast<unsigned long long>(r.seed),
+                      int(r.reached), r.time_s, r.distance_m, r.grid_coverage, r.truth_coverage,
+                      r.nbv_median_s, r.nbv_max_s, int(r.collided), r.end_reason.c_str());
+        csv += line;
+        io::writeFileAtomically(o.out / "runs.csv", [&](std::ostream& f) { f << csv; });
+      });
+  const std::string table = mission::experimentTableMarkdown(mission::summarizeExperiment(runs));
+  io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
+  std::printf("\n%s\nwrote %s/runs.csv and %s/table.md\n", table.c_str(), o.out.c_str(),
+              o.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -407,11 +500,14 @@ int main(int argc, char** argv) {
   addSimCommand(app, sim_options);
   ExploreOptions explore_options;
   addExploreCommand(app, explore_options);
+  BenchExploreOptions bench_explore_options;
+  addBenchCommand(app, bench_explore_options);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("map")) return runMap(map_options);
     if (app.got_subcommand("sim")) return runSim(sim_options);
     if (app.got_subcommand("explore")) return runExplore(explore_options);
+    if (app.got_subcommand("bench")) return runBenchExplore(bench_explore_options);
   } catch (const InputError& e) {
     std::fprintf(stderr, "hobos: %s\n", e.what());
     return 2;

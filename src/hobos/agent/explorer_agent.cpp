@@ -161,7 +161,11 @@ void ExplorerAgent::onMessage(const AgentMessage& message) {
 
 void ExplorerAgent::updateGrid() {
   if (config_.marking == explore::ViewMode::kFrustum) {
-    explore::markFrustum(grid_, T_world_camera(), config_.frustum);
+    // The paper's square pyramid from its apex at the sensor: also the space before the
+    // camera's minimum range, which joins the robot to what it sees.
+    explore::SensorFrustum pyramid = config_.frustum;
+    pyramid.min_range_m = 0.0;
+    explore::markFrustum(grid_, T_world_camera(), pyramid);
   } else if (pending_depth_) {
     explore::markVisible(grid_, *pending_depth_, pending_intrinsics_, pending_T_world_camera_,
                          config_.visible);

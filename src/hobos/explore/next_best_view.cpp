@@ -57,8 +57,14 @@ std::vector<Vec3d> frontierCandidates(const ExplorationGrid& grid, const NbvConf
   std::vector<Vec3d> out;
   std::unordered_set<std::int64_t> taken;
   const double spacing = config.candidate_spacing_m > 0.0 ? config.candidate_spacing_m : 0.0;
+  // The baseline's frontier is 2-D, as explore_lite's costmap: the layer of the plane.
+  const std::optional<Vec3i> plane = grid.cellOf(
+      Vec3d(grid.origin_world().x(), grid.origin_world().y(), config.plane_height_m));
+  const bool planar = config.strategy == ExploreStrategy::kNearestFrontier;
   for (const CellId id : grid.borderCells()) {
-    const Vec3d c = grid.centerOf(grid.cellAt(id));
+    const Vec3i cell = grid.cellAt(id);
+    if (planar && (!plane || cell.z() != plane->z())) continue;
+    const Vec3d c = grid.centerOf(cell);
     const Vec3d p(c.x(), c.y(), config.plane_height_m);
     if (spacing > 0.0) {
       const auto sx = static_cast<std::int64_t>(std::floor(p.x() / spacing));

@@ -4,7 +4,8 @@
 // of 8 yaws at each reachable candidate, and choose the view that maximizes Eq. (5),
 // J = U exp(-beta C), with C the path length. The nearest-frontier baseline (as explore_lite
 // does) takes the reachable candidate with the shortest path instead, ignoring U and the
-// intentions.
+// intentions, on a 2-D frontier (the border cells of the plane's layer, like explore_lite's
+// costmap).
 //
 // The planner's validity function is the caller's (the agent's: explored, not occupied, at
 // the robot's height), as are the other robots in it.
@@ -74,7 +75,8 @@ struct NbvResult {
                                             plan::PathPlanner& planner, const NbvConfig& config,
                                             std::span<const Vec3d> blacklist_world = {});
 
-// The frontier candidates of the grid at the plane height, thinned as the config says.
+// The frontier candidates of the grid at the plane height, thinned as the config says (for
+// the baseline, from the plane's layer only).
 [[nodiscard]] std::vector<Vec3d> frontierCandidates(const ExplorationGrid& grid,
                                                     const NbvConfig& config);
 
