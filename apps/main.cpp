@@ -288,6 +288,7 @@ int runSim(const SimOptions& o) {
 
 struct ExploreOptions {
   std::string world = "carpark";
+  std::uint64_t world_seed = 1;
   std::uint64_t seed = 1;
   int robots = 3;
   std::string strategy = "nbv";
@@ -313,7 +314,9 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
                   "A world generator (carpark, storage, office, maze, hobos_u, hobos_holes) or a "
                   "world file (.yaml)")
       ->capture_default_str();
-  cmd->add_option("--seed", o.seed, "Seed of the world, the starts and all noise")
+  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of the random starts and of all noise")
       ->capture_default_str();
   cmd->add_option("--robots", o.robots, "Number of robots")
       ->check(CLI::Range(1, 64))
@@ -351,7 +354,7 @@ int runExplore(const ExploreOptions& o) {
   const fs::path world_path(o.world);
   const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
                                ? io::loadWorldFile(world_path)
-                               : sim::generateWorld(o.world, o.seed);
+                               : sim::generateWorld(o.world, o.world_seed);
   mission::ExploreMissionConfig config;
   config.robots = o.robots;
   config.seed = o.seed;

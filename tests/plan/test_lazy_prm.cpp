@@ -197,7 +197,9 @@ Stats runSeeds(const TestMap& map, const Vec3d& start, const std::vector<Vec3d>&
   Stats st;
   for (int s = 0; s < seeds; ++s) {
     const auto prm = makePlanner<Planner>(map, static_cast<unsigned>(s), 0.03);
-    const MultiGoalResult r = prm->planToGoals(start, goals);
+    // A wide budget: success and length are tested here, the 1 ms budget in lazy_prm_bench
+    // (a loaded test machine must not turn a slow goal into a failure).
+    const MultiGoalResult r = prm->planToGoals(start, goals, PlanBudget{5.0, 0.1});
     EXPECT_TRUE(r.start_valid);
     for (std::size_t g = 0; g < goals.size(); ++g) {
       const double ref = grid.distance(goals[g]);
@@ -341,7 +343,7 @@ TYPED_TEST(LazyPrmTest, RoadmapIsReusedAcrossGoals) {
   const auto prm = makePlanner<TypeParam>(map, 9);
   std::vector<Vec3d> goals;
   for (int i = 0; i < 40; ++i) goals.emplace_back(0.5 + 0.2 * i, 9.8 - 0.05 * i, 0.0);
-  const MultiGoalResult r = prm->planToGoals({0.5, 0.5, 0}, goals);
+  const MultiGoalResult r = prm->planToGoals({0.5, 0.5, 0}, goals, PlanBudget{5.0, 0.1});
   const std::size_t vertices = prm->roadmapVertexCount();
   int reachable = 0;
   double extra_s = 0.0;
@@ -360,7 +362,8 @@ TYPED_TEST(LazyPrmTest, RoadmapIsReusedAcrossGoals) {
   EXPECT_GT(vertices, 100U);
   EXPECT_GE(reachable, static_cast<int>(0.9 * (extra + 1)));
   EXPECT_LT(r.total_time_s,
-            1.0 + Traits<TypeParam>::kGoalBound_s * static_cast<double>(goals.size()));
+            5.0 + 0.1 * static_cast<double>(goals.size()) +
+                Traits<TypeParam>::kGoalBound_s * static_cast<double>(goals.size()));
 }
 
 // A second implementation: Dijkstra with every edge checked up front, on LazyPrmStar's own

@@ -48,6 +48,7 @@ bool ExplorerAgentConfig::isValid(std::string* error) const {
   if (roadmap_vertices < 10) return fail("roadmap_vertices must be at least 10");
   if (!(turn_rate_rps > 0.0) || !(yaw_tolerance_rad > 0.0)) return fail("turning must be > 0");
   if (!(t_go_margin_s >= 0.0)) return fail("t_go_margin_s must be >= 0");
+  if (!(stall_timeout_s > 0.0)) return fail("stall_timeout_s must be > 0");
   if (max_failed_views < 1) return fail("max_failed_views must be at least 1");
   return true;
 }
@@ -198,15 +199,21 @@ void ExplorerAgent::updateOccupancy() {
     }
 }
 
-// The rest of the path runs into what the map now shows (Eq. (4)) or leaves free space.
-bool ExplorerAgent::pathBlocked() const {
+// The rest of the path runs into what the map now shows: the cells along it are checked
+// again by Eq. (4) at their centres, as at planning time, and must still be free.
+bool ExplorerAgent::pathBlocked() {
   const Eigen::Vector2d here(pose_.x_m, pose_.y_m);
   bool ahead = false;
   for (const Vec3d& p : path_) {
     ahead = ahead || (p.head<2>() - here).norm() < 0.3;
     if (!ahead) continue;
-    const Vec3d q(p.x(), p.y(), config_.nbv.plane_height_m);
-    if (!planningFree(q) || query_->inCollision(q, config_.d_des_m, config_.alpha_z)) return true;
+    const std::optional<Vec3i> cell = grid_.cellOf(Vec3d(p.x(), p.y(), config_.nbv.plane_height_m));
+    if (!cell || !grid_.isExplored(*cell)) return true;
+    Vec3d centre = grid_.centerOf(*cell);
+    centre.z() = config_.nbv.plane_height_m;
+    const bool occupied = query_->inCollision(centre, config_.d_des_m, config_.alpha_z);
+    if (occupied != grid_.isOccupied(*cell)) grid_.setOccupied(*cell, occupied);
+    if (occupied) return true;
   }
   return false;
 }
@@ -257,28 +264,23 @@ void ExplorerAgent::planNextView(double time_s) {
                                                         *planner_, config_.nbv, blacklist_)};
   const explore::NbvResult& nbv = record.result;
   nbv_log_.push_back(record);
-  const std::size_t gained =
-      grid_.numExplored() - std::min(grid_.numExplored(), explored_at_last_view_);
   explored_at_last_view_ = grid_.numExplored();
-  if (!nbv.found || (nbv_log_.size() > 1 && gained < config_.min_progress_cells)) {
+  if (!nbv.found) {
     if (grid_.numBorder() == 0) {
       finish("no frontier left");
       return;
     }
     if (++failed_views_ >= config_.max_failed_views) {
-      finish((nbv.found ? std::string("no progress") : nbv.why_not) + " in " +
-             std::to_string(failed_views_) + " views in a row");
+      finish(nbv.why_not + " in " + std::to_string(failed_views_) + " tries, turning between");
       return;
     }
-  }
-  if (!nbv.found) {
     // Look around a quarter turn and try again.
     activity_ = AgentActivity::kLookingAround;
     look_turned_rad_ = 0.0;
     look_goal_rad_ = 0.5 * std::numbers::pi;
     return;
   }
-  if (gained >= config_.min_progress_cells) failed_views_ = 0;
+  failed_views_ = 0;
   std::vector<Vec3d> raw = nbv.path_world;
   if ((raw.front() - Vec3d(pose_.x_m, pose_.y_m, raw.front().z())).norm() > 1e-6)
     raw.insert(raw.begin(), Vec3d(pose_.x_m, pose_.y_m, raw.front().z()));
@@ -317,6 +319,14 @@ sim::Velocity ExplorerAgent::step(double time_s) {
        encodePosition({id_, time_s, Vec3d(pose_.x_m, pose_.y_m, floor_z_m_), pose_.yaw_rad})});
   if (time_s >= next_grid_update_s_) {
     updateGrid();
+    // Watchdog: the grid must keep growing (by this robot or the others).
+    if (grid_.numExplored() >= explored_at_progress_ + config_.min_progress_cells) {
+      explored_at_progress_ = grid_.numExplored();
+      last_progress_s_ = time_s;
+    } else if (time_s - last_progress_s_ > config_.stall_timeout_s) {
+      finish("no progress for " + std::to_string(int(config_.stall_timeout_s)) + " s");
+      return {};
+    }
     next_grid_update_s_ = time_s + 1.0 / config_.grid_update_hz;
     if ((activity_ == AgentActivity::kFollowing || activity_ == AgentActivity::kTurning) &&
         (viewObsolete() || (activity_ == AgentActivity::kFollowing && pathBlocked())))

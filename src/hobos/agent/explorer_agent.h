@@ -58,10 +58,12 @@ struct ExplorerAgentConfig {
   // the unexplored cells it was chosen for (others or the way there saw them); 0: only when
   // t_go has elapsed, the view is reached or its path is blocked, as in the paper.
   double replan_below_utility_fraction = 0.3;
-  // Giving up: after this many consecutive views that failed, or that came after fewer than
-  // min_progress_cells newly explored cells since the view before.
+  // Giving up: after this many consecutive failed plans (turning a quarter between them), or
+  // when the grid has not grown by min_progress_cells for stall_timeout_s. A view reached
+  // with less growth than that is not chosen again.
   int max_failed_views = 8;
   std::size_t min_progress_cells = 10;
+  double stall_timeout_s = 60.0;
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
 
@@ -111,7 +113,7 @@ class ExplorerAgent {
   void updateOccupancy();
   void planNextView(double time_s);
   void endView();
-  [[nodiscard]] bool pathBlocked() const;
+  [[nodiscard]] bool pathBlocked();
   [[nodiscard]] bool viewObsolete() const;
   void shareGrid(double time_s);
   void finish(const std::string& reason);
@@ -143,6 +145,8 @@ class ExplorerAgent {
   double next_grid_update_s_ = 0.0;
   int failed_views_ = 0;
   std::size_t explored_at_last_view_ = 0;
+  std::size_t explored_at_progress_ = 0;
+  double last_progress_s_ = 0.0;
   std::vector<Vec3d> blacklist_;  // views reached without progress
   std::size_t view_utility_cells_ = 0;
   Vec3d view_eye_world_ = Vec3d::Zero();

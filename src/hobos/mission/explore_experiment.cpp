@@ -65,11 +65,14 @@ std::vector<ExploreTableRow> summarizeExperiment(const std::vector<ExploreRunSum
     std::vector<double> nbv_medians;
     for (const ExploreRunSummary* r : group) {
       row.reached += r->reached;
-      row.mean_time_s += r->time_s / double(group.size());
-      row.mean_distance_m += r->distance_m / double(group.size());
-      row.mean_truth_coverage += r->truth_coverage / double(group.size());
       nbv_medians.push_back(r->nbv_median_s);
       row.nbv_max_s = std::max(row.nbv_max_s, r->nbv_max_s);
+    }
+    for (const ExploreRunSummary* r : group) {
+      if (!r->reached) continue;
+      row.mean_time_s += r->time_s / double(row.reached);
+      row.mean_distance_m += r->distance_m / double(row.reached);
+      row.mean_truth_coverage += r->truth_coverage / double(row.reached);
     }
     row.nbv_median_s = medianAndMax(nbv_medians).first;
     rows.push_back(row);

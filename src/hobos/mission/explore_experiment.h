@@ -52,8 +52,8 @@ using ExperimentProgress =
     const ExperimentProgress& progress = {});
 
 // One row per strategy and team size; gains are against the same strategy's one-robot row
-// (time: t1 / tn; distance per robot: d1 / dn). Means count every run (a run that missed
-// the stop coverage counts with the time limit).
+// (time: t1 / tn; distance per robot: d1 / dn). Means are over the runs that reached the
+// stop coverage (`reached` says how many); the runs that did not are in the run list.
 [[nodiscard]] std::vector<ExploreTableRow> summarizeExperiment(
     const std::vector<ExploreRunSummary>& runs);
 

@@ -28,26 +28,31 @@ Transform robotFromCamera(double height_m) {
   return T;
 }
 
-// Cells whose centre is inside a solid, never observable: behind the closest triangle (the
-// mesh's outward winding; exact for the boxes of generated worlds, whose rooms wind inwards).
-std::vector<char> solidCells(const explore::ExplorationGrid& grid, const sim::WorldMesh& mesh) {
+// Whether a point is inside a solid: behind the closest triangle (the mesh's outward
+// winding; exact for the boxes of generated worlds, whose rooms wind inwards).
+bool insideSolid(const sim::MeshDistance& distance, const sim::WorldMesh& mesh, const Vec3d& p) {
+  const std::optional<sim::ClosestPoint> q = distance.closest(p);
+  if (!q || q->distance_m <= 0.0) return false;
+  const auto& t = mesh.triangles[q->triangle];
+  const Vec3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(),
+              c = mesh.vertices[t[2]].cast<double>();
+  return (p - q->point_world).dot((b - a).cross(c - a)) < 0.0;
+}
+
+// Cells whose centre is inside a solid: never observable.
+std::vector<char> solidCells(const explore::ExplorationGrid& grid, const sim::WorldMesh& mesh,
+                             const sim::MeshDistance& distance) {
   std::vector<char> solid(grid.numCells(), 0);
-  const sim::MeshDistance distance(mesh);
   tbb::parallel_for(std::size_t{0}, grid.numCells(), [&](std::size_t id) {
-    const Vec3d c = grid.centerOf(grid.cellAt(explore::CellId(id)));
-    const std::optional<sim::ClosestPoint> q = distance.closest(c);
-    if (!q || q->distance_m <= 0.0) return;
-    const auto& t = mesh.triangles[q->triangle];
-    const Vec3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(),
-                v = mesh.vertices[t[2]].cast<double>();
-    solid[id] = (c - q->point_world).dot((b - a).cross(v - a)) < 0.0;
+    solid[id] = insideSolid(distance, mesh, grid.centerOf(grid.cellAt(explore::CellId(id))));
   });
   return solid;
 }
 
 std::vector<sim::RobotStart> randomStarts(const sim::World& world, const sim::RayCaster& caster,
-                                          const sim::WorldMesh& mesh, int count, double radius_m,
-                                          std::uint64_t seed) {
+                                          const sim::WorldMesh& mesh,
+                                          const sim::MeshDistance& distance, int count,
+                                          double radius_m, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const Aabb& box = world.explore_box;
   std::uniform_real_distribution<double> ux(box.min.x() + 0.5, box.max.x() - 0.5);
@@ -62,6 +67,10 @@ std::vector<sim::RobotStart> randomStarts(const sim::World& world, const sim::Ra
         world.robot_starts.empty() ? box.min.z() : world.robot_starts.front().position_world.z());
     s.yaw_rad = uyaw(rng);
     if (!io::robotStartProblem(caster, mesh, s, radius_m + 0.3).empty()) continue;
+    bool in_solid = false;  // e.g. inside a car made of several boxes
+    for (const double h : {0.1, 0.3, 0.45})
+      in_solid = in_solid || insideSolid(distance, mesh, s.position_world + Vec3d(0, 0, h));
+    if (in_solid) continue;
     bool apart = true;
     for (const auto& o : starts) apart &= (o.position_world - s.position_world).norm() > 1.5;
     if (apart) starts.push_back(s);
@@ -101,11 +110,12 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
   const auto wall_start = std::chrono::steady_clock::now();
   const sim::WorldMesh seen_world = sim::meshWithObjects(world);
   const sim::RayCaster caster(seen_world);
+  const sim::MeshDistance distance(seen_world);
 
   std::vector<sim::RobotStart> starts;
   if (config.random_starts) {
-    starts = randomStarts(world, caster, seen_world, config.robots, config.robot.footprint_radius_m,
-                          config.seed);
+    starts = randomStarts(world, caster, seen_world, distance, config.robots,
+                          config.robot.footprint_radius_m, config.seed);
   } else {
     if (int(world.robot_starts.size()) < config.robots)
       throw InputError("world '" + world.name + "' has " +
@@ -158,7 +168,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
 
   // Ground truth: the cells the cameras really saw (true poses), of the observable ones.
   explore::ExplorationGrid truth(robots.front().agent->grid().config());
-  const std::vector<char> solid = solidCells(truth, seen_world);
+  const std::vector<char> solid = solidCells(truth, seen_world, distance);
   result.box_cells = truth.numCells();
   result.observable_cells =
       result.box_cells - std::size_t(std::count(solid.begin(), solid.end(), 1));
