@@ -151,6 +151,9 @@ struct Traits<OmplLazyPrm> {
     return std::make_unique<OmplLazyPrm>(c, std::move(f));
   }
   static constexpr double kGoalBound_s = 5.0;
+  // For the success-rate tests: wide enough that a loaded machine does not turn a slow goal
+  // into a failure (the 1 ms budget is measured in bench/lazy_prm_bench).
+  static constexpr PlanBudget kWideBudget{1.0, 0.01};
 };
 
 template <>
@@ -162,6 +165,7 @@ struct Traits<LazyPrmStar> {
   // 1 ms plus one edge check and the clock's granularity, with a wide margin for a loaded
   // machine (this is a hang guard, not a timing test: bench/lazy_prm_bench measures it).
   static constexpr double kGoalBound_s = 0.05;
+  static constexpr PlanBudget kWideBudget{5.0, 0.1};
 };
 
 template <typename Planner>
@@ -197,9 +201,7 @@ Stats runSeeds(const TestMap& map, const Vec3d& start, const std::vector<Vec3d>&
   Stats st;
   for (int s = 0; s < seeds; ++s) {
     const auto prm = makePlanner<Planner>(map, static_cast<unsigned>(s), 0.03);
-    // A wide budget: success and length are tested here, the 1 ms budget in lazy_prm_bench
-    // (a loaded test machine must not turn a slow goal into a failure).
-    const MultiGoalResult r = prm->planToGoals(start, goals, PlanBudget{5.0, 0.1});
+    const MultiGoalResult r = prm->planToGoals(start, goals, Traits<Planner>::kWideBudget);
     EXPECT_TRUE(r.start_valid);
     for (std::size_t g = 0; g < goals.size(); ++g) {
       const double ref = grid.distance(goals[g]);
@@ -343,7 +345,7 @@ TYPED_TEST(LazyPrmTest, RoadmapIsReusedAcrossGoals) {
   const auto prm = makePlanner<TypeParam>(map, 9);
   std::vector<Vec3d> goals;
   for (int i = 0; i < 40; ++i) goals.emplace_back(0.5 + 0.2 * i, 9.8 - 0.05 * i, 0.0);
-  const MultiGoalResult r = prm->planToGoals({0.5, 0.5, 0}, goals, PlanBudget{5.0, 0.1});
+  const MultiGoalResult r = prm->planToGoals({0.5, 0.5, 0}, goals, Traits<TypeParam>::kWideBudget);
   const std::size_t vertices = prm->roadmapVertexCount();
   int reachable = 0;
   double extra_s = 0.0;
