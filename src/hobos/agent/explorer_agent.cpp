@@ -205,8 +205,11 @@ bool ExplorerAgent::pathBlocked() {
   const Eigen::Vector2d here(pose_.x_m, pose_.y_m);
   bool ahead = false;
   for (const Vec3d& p : path_) {
-    ahead = ahead || (p.head<2>() - here).norm() < 0.3;
-    if (!ahead) continue;
+    const double from_robot_m = (p.head<2>() - here).norm();
+    ahead = ahead || from_robot_m < 0.3;
+    // Not the robot's own surroundings: it may have started or stopped within d_des of
+    // something.
+    if (!ahead || from_robot_m < 0.3) continue;
     const std::optional<Vec3i> cell = grid_.cellOf(Vec3d(p.x(), p.y(), config_.nbv.plane_height_m));
     if (!cell || !grid_.isExplored(*cell)) return true;
     Vec3d centre = grid_.centerOf(*cell);
