@@ -19,15 +19,6 @@ namespace hobos::mission {
 
 namespace {
 
-// The camera frame (x right, y down, z forward) in the robot frame (x forward, z up), at the
-// camera's height.
-Transform robotFromCamera(double height_m) {
-  Transform T = Transform::Identity();
-  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  T.translation() = Vec3d(0, 0, height_m);
-  return T;
-}
-
 // Whether a point is inside a solid: behind the closest triangle (the mesh's outward
 // winding; exact for the boxes of generated worlds, whose rooms wind inwards).
 bool insideSolid(const sim::MeshDistance& distance, const sim::WorldMesh& mesh, const Vec3d& p) {

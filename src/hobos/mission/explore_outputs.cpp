@@ -10,17 +10,6 @@
 
 namespace hobos::mission {
 
-namespace {
-
-std::vector<std::pair<double, Transform>> asPairs(const std::vector<StampedPose>& poses) {
-  std::vector<std::pair<double, Transform>> out;
-  out.reserve(poses.size());
-  for (const StampedPose& p : poses) out.emplace_back(p.time_s, p.T_world_robot);
-  return out;
-}
-
-}  // namespace
-
 std::pair<double, double> medianAndMax(std::vector<double> values) {
   if (values.empty()) return {0.0, 0.0};
   std::sort(values.begin(), values.end());
@@ -37,9 +26,9 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writePly(robot_dir / "map.ply", run.mesh);
-    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", asPairs(run.true_trajectory));
+    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
-                           asPairs(run.estimated_trajectory));
+                           timedPoses(run.estimated_trajectory));
     const auto [median, max] = medianAndMax(run.nbv_times_s);
     all_nbv.insert(all_nbv.end(), run.nbv_times_s.begin(), run.nbv_times_s.end());
     robots.push_back({{"name", run.name},

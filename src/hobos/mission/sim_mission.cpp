@@ -17,13 +17,6 @@
 namespace hobos::mission {
 namespace {
 
-// The camera frame (x right, y down, z forward) in the robot frame (x forward, z up).
-Transform robotFromCamera() {
-  Transform T = Transform::Identity();
-  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  return T;
-}
-
 Vec3i cellOf(const Vec3d& p, double cell_m) { return (p / cell_m).array().floor().cast<int>(); }
 
 std::uint64_t cellKey(const Vec3i& cell) {
@@ -63,6 +56,20 @@ void checkRoute(const sim::Route& route, const sim::DiffDriveConfig& robot,
 }
 
 }  // namespace
+
+Transform robotFromCamera(double height_m) {
+  Transform T = Transform::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T.translation() = Vec3d(0, 0, height_m);
+  return T;
+}
+
+std::vector<std::pair<double, Transform>> timedPoses(const std::vector<StampedPose>& poses) {
+  std::vector<std::pair<double, Transform>> out;
+  out.reserve(poses.size());
+  for (const StampedPose& p : poses) out.emplace_back(p.time_s, p.T_world_robot);
+  return out;
+}
 
 bool SimMissionConfig::isValid(std::string* error) const {
   auto fail = [&](const std::string& message) {

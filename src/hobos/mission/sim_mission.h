@@ -97,6 +97,14 @@ using MissionProgress = std::function<void(double sim_time_s, double route_done_
                                              const SimMissionConfig& config,
                                              const MissionProgress& progress = {});
 
+// The camera frame (x right, y down, z forward) in the robot frame (x forward, z up), lifted
+// by the camera's height above the robot's base.
+[[nodiscard]] Transform robotFromCamera(double height_m = 0.0);
+
+// Trajectories as (time, pose) pairs, as the trajectory writer takes them.
+[[nodiscard]] std::vector<std::pair<double, Transform>> timedPoses(
+    const std::vector<StampedPose>& poses);
+
 // Metrics against the world's ground truth.
 [[nodiscard]] MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
                                       const std::vector<Vec3d>& seen_surface_world,

@@ -10,13 +10,6 @@
 namespace hobos::mission {
 namespace {
 
-std::vector<std::pair<double, Transform>> asPairs(const std::vector<StampedPose>& poses) {
-  std::vector<std::pair<double, Transform>> out;
-  out.reserve(poses.size());
-  for (const StampedPose& p : poses) out.emplace_back(p.time_s, p.T_world_robot);
-  return out;
-}
-
 nlohmann::json toJson(const MapAccuracy& a) {
   return {{"mesh_vertices", a.vertices},
           {"mean_error_m", a.mean_error_m},
@@ -36,9 +29,9 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writePly(robot_dir / "map.ply", run.mesh);
-    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", asPairs(run.true_trajectory));
+    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
-                           asPairs(run.estimated_trajectory));
+                           timedPoses(run.estimated_trajectory));
     robots.push_back({{"name", run.name},
                       {"depth_frames", run.depth_frames},
                       {"patches", run.map->privateMap().size()},
