@@ -139,7 +139,6 @@ class ExplorerAgent {
   AgentActivity activity_ = AgentActivity::kLookingAround;
   double look_turned_rad_ = 0.0;
   double look_goal_rad_ = 2.0 * 3.14159265358979323846;
-  double last_yaw_rad_ = 0.0;
   double target_yaw_rad_ = 0.0;
   double view_deadline_s_ = 0.0;
   double next_grid_update_s_ = 0.0;

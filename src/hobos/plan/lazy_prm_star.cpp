@@ -37,7 +37,7 @@ class PointBuckets {
       buckets_[key(cubeOf(points[static_cast<std::size_t>(i)]))].push_back(i);
     }
   }
-  // Indices of the points within `radius` (<= the cell) of p, nearest first, at most k.
+  // Indices of the points within `radius` of p, nearest first, at most k.
   [[nodiscard]] std::vector<std::pair<double, int>> nearest(const std::vector<Vec3d>& points,
                                                             const Vec3d& p, double radius,
                                                             int k) const {
