@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per layer folder, from every .cpp in it.
-foreach(layer core tsdf manifold query plan explore agent io sim mission)
+foreach(layer core tsdf manifold align query plan explore agent io sim mission)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
