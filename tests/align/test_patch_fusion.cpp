@@ -125,7 +125,9 @@ TEST(PatchFusionTest, WeightsAreCapped) {
   (void)fusePatch(*source, *target, config);
   for (const auto& [index, block] : target->tsdf.blocks())
     for (const tsdf::Voxel& v : block->voxels)
-      if (v.weight > 0.0f) EXPECT_FLOAT_EQ(v.weight, 1.5f);
+      if (v.weight > 0.0f) {
+        EXPECT_FLOAT_EQ(v.weight, 1.5f);
+      }
 }
 
 }  // namespace
