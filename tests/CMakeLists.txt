@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per layer folder, from every .cpp in it.
-foreach(layer core tsdf manifold query plan explore agent io sim mission)
+foreach(layer core tsdf manifold align query plan explore agent io sim mission)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
@@ -13,6 +13,11 @@ foreach(layer core tsdf manifold query plan explore agent io sim mission)
     gtest_discover_tests(test_${layer} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The align layer is not (yet) below mission: its tests link it directly.
+if(TARGET test_align)
+  target_link_libraries(test_align PRIVATE hobos::align)
+endif()
 
 # The sensor tests count SIFT keypoints in simulated colour images.
 if(TARGET test_sim)
