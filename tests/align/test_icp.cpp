@@ -88,6 +88,34 @@ TEST(IcpTargetTest, ATargetNeedsOneNormalPerPoint) {
   EXPECT_EQ(IcpTarget(PointCloud{}).size(), 0u);  // empty is fine
 }
 
+TEST(IcpTargetTest, SmoothedNormalsAverageTheNeighbours) {
+  // A noisy floor: normals of 5 degrees of noise on z = 0, and a bent sheet beside it.
+  std::mt19937 rng(12);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  PointCloud cloud;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      cloud.points.emplace_back(0.035 * x, 0.035 * y, 0.0);
+      cloud.normals.push_back(
+          (Vec3d::UnitZ() + Vec3d(noise(rng), noise(rng), noise(rng))).normalized());
+    }
+  cloud.points.emplace_back(0.7, 0.7, 0.001);
+  cloud.normals.push_back(-cloud.normals[0]);  // a flipped normal: flipped back in the mean
+  const IcpTarget target(cloud);
+  double raw = 0.0, smoothed = 0.0;
+  for (std::size_t i = 0; i + 1 < target.size(); ++i) {
+    raw += std::acos(std::min(1.0, target.cloud().normals[i].z()));
+    smoothed += std::acos(std::min(1.0, target.smoothedNormal(i, 16).z()));
+  }
+  // About 1/sqrt(16) of the noise remains.
+  EXPECT_LT(smoothed, 0.4 * raw);
+  const std::size_t last = target.size() - 1;
+  EXPECT_LT(target.smoothedNormal(last, 16).z(), -0.99);
+  EXPECT_NEAR(target.smoothedNormal(last, 16).norm(), 1.0, 1e-12);
+  EXPECT_EQ(target.smoothedNormal(3, 1), target.cloud().normals[3]);
+  EXPECT_THROW((void)target.smoothedNormal(target.size(), 16), std::out_of_range);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Accuracy on the furnished room
 
@@ -378,6 +406,29 @@ TEST(IcpDegeneracyTest, PlaneAndCorridorsAreReportedAsUnderConstrained) {
   }
 }
 
+TEST(IcpDegeneracyTest, AveragedNormalsKeepNoiseFromPassingForConstraints) {
+  // With 5 degrees of noise on the target normals, a bare corridor's ratio is 2e-4 with
+  // averaged normals and 4e-3 with the raw ones: 40% of the threshold instead of 2%.
+  Transform initial;
+  const IcpResult averaged = alignDegenerate(test::corridor(true), 24, &initial, true);
+  EXPECT_EQ(averaged.status, IcpStatus::kDegenerate);
+  EXPECT_LT(averaged.eigenvalue_ratio, 1e-3);
+  // The same alignment judged with the raw normals (degeneracy_neighbours 1).
+  std::mt19937 rng(24);
+  const Aabb region = test::box(Vec3d(-1.3, -2.0, -0.3), Vec3d(1.3, 2.0, 2.0));
+  PointCloud target = test::analyticSamples(test::corridor(true), Transform::Identity(), region);
+  const Transform T_world_source = randomRigid(rng, 0.1, 0.2);
+  PointCloud source = test::analyticSamples(test::corridor(true), T_world_source, region);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (Vec3d& p : source.points) p += 0.01 * Vec3d(noise(rng), noise(rng), noise(rng));
+  for (Vec3d& n : target.normals)
+    n = (n + 0.05 * Vec3d(noise(rng), noise(rng), noise(rng))).normalized();
+  IcpConfig raw;
+  raw.degeneracy_neighbours = 1;
+  const IcpResult with_raw = alignPointToPlane(source, target, initial, raw);
+  EXPECT_GT(with_raw.eigenvalue_ratio, 5.0 * averaged.eigenvalue_ratio);
+}
+
 TEST(IcpDegeneracyTest, TheWeakestDirectionIsTheFreeMotion) {
   Transform initial;
   // Corridor along y with a floor: the free motion is a translation along y.
@@ -548,6 +599,7 @@ TEST(IcpConfigTest, InvalidConfigsAreRejectedWithTheirReason) {
       {"min_correspondences", [](IcpConfig& c) { c.min_correspondences = 3; }},
       {"min_fitness", [](IcpConfig& c) { c.min_fitness = 1.5; }},
       {"min_eigenvalue_ratio", [](IcpConfig& c) { c.min_eigenvalue_ratio = 1.0; }},
+      {"degeneracy_neighbours", [](IcpConfig& c) { c.degeneracy_neighbours = 0; }},
       {"max_translation_m", [](IcpConfig& c) { c.max_translation_m = 0.0; }},
       {"max_rotation_rad", [](IcpConfig& c) { c.max_rotation_rad = kNaN; }},
       {"num_threads", [](IcpConfig& c) { c.num_threads = -2; }},

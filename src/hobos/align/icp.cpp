@@ -155,9 +155,8 @@ struct Matcher {
 // The linear system of one iteration about the centroid c of the paired points, rotation
 // scaled by L (see icp.h).
 struct NormalEquations {
-  Mat6d H = Mat6d::Zero();   // sum w J^T J
-  Vec6d g = Vec6d::Zero();   // sum w J r
-  Mat6d H0 = Mat6d::Zero();  // sum J^T J (unweighted)
+  Mat6d H = Mat6d::Zero();  // sum w J^T J
+  Vec6d g = Vec6d::Zero();  // sum w J r
   Vec3d center = Vec3d::Zero();
   double length_m = 1.0;  // L
   std::size_t pairs = 0;
@@ -191,13 +190,38 @@ NormalEquations buildNormalEquations(const Source& source, const PointCloud& tar
     J.head<3>() = (q - eq.center).cross(n) / eq.length_m;
     J.tail<3>() = n;
     const double w = kernelWeight(config.kernel, config.kernel_scale_m, r);
-    const Mat6d JtJ = J * J.transpose();
-    eq.H += w * JtJ;
+    eq.H.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
     eq.g += w * r * J;
-    eq.H0 += JtJ;
     eq.sum_squared_residual += r * r;
   }
+  const Mat6d H_full = eq.H.selfadjointView<Eigen::Lower>();  // copies the lower half up
+  eq.H = H_full;
   return eq;
+}
+
+// At most this many inliers (evenly strided) enter the degeneracy analysis: H0 is a sum, so a
+// uniform subset gives the same eigenvalue ratio, and the neighbour searches stay cheap.
+constexpr std::size_t kDegeneracySamples = 4000;
+
+// H0 = sum J^T J over the inliers at the solution, unweighted, with the scaled Jacobian of
+// buildNormalEquations but each target normal replaced by the mean of its neighbours' (see
+// icp.h): noise in the normals would otherwise add constraints the geometry does not have.
+Mat6d degeneracyHessian(const Source& source, const IcpTarget& target,
+                        const std::vector<std::uint32_t>& matches, const NormalEquations& eq,
+                        const Transform& T_target_source, int neighbours) {
+  const std::size_t stride =
+      std::max<std::size_t>(1, (eq.pairs + kDegeneracySamples - 1) / kDegeneracySamples);
+  Mat6d H0 = Mat6d::Zero();
+  std::size_t inlier = 0;
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (matches[i] == kNoMatch || inlier++ % stride != 0) continue;
+    const Vec3d n = target.smoothedNormal(matches[i], neighbours);
+    Vec6d J;
+    J.head<3>() = (T_target_source * source.points[i] - eq.center).cross(n) / eq.length_m;
+    J.tail<3>() = n;
+    H0.selfadjointView<Eigen::Lower>().rankUpdate(J);
+  }
+  return H0.selfadjointView<Eigen::Lower>();
 }
 
 struct Spectrum {
@@ -302,6 +326,9 @@ bool IcpConfig::isValid(std::string* error) const {
     reason = "min_fitness must be in [0, 1], got " + fmt(min_fitness);
   else if (!(min_eigenvalue_ratio >= 0.0 && min_eigenvalue_ratio < 1.0))
     reason = "min_eigenvalue_ratio must be in [0, 1), got " + fmt(min_eigenvalue_ratio);
+  else if (degeneracy_neighbours < 1 || degeneracy_neighbours > 1000)
+    reason =
+        "degeneracy_neighbours must be in [1, 1000], got " + std::to_string(degeneracy_neighbours);
   else if (!positive(max_translation_m) || !positive(max_rotation_rad))
     reason = "max_translation_m and max_rotation_rad must be finite and > 0, got " +
              fmt(max_translation_m) + " and " + fmt(max_rotation_rad);
@@ -356,6 +383,28 @@ IcpTarget::IcpTarget(IcpTarget&&) noexcept = default;
 IcpTarget& IcpTarget::operator=(IcpTarget&&) noexcept = default;
 
 const PointCloud& IcpTarget::cloud() const { return impl_->cloud; }
+
+Vec3d IcpTarget::smoothedNormal(std::size_t index, int neighbours) const {
+  const PointCloud& cloud = impl_->cloud;
+  if (index >= cloud.size())
+    throw std::out_of_range("IcpTarget::smoothedNormal: index " + std::to_string(index) + " of " +
+                            std::to_string(cloud.size()));
+  const Vec3d& own = cloud.normals[index];
+  if (neighbours <= 1) return own;
+  std::vector<std::uint32_t> indices(static_cast<std::size_t>(neighbours));
+  std::vector<double> distances_squared(indices.size());
+  const double query[3] = {cloud.points[index].x(), cloud.points[index].y(),
+                           cloud.points[index].z()};
+  const std::size_t found =
+      impl_->tree.knnSearch(query, indices.size(), indices.data(), distances_squared.data());
+  Vec3d sum = Vec3d::Zero();
+  for (std::size_t k = 0; k < found; ++k) {
+    const Vec3d& n = cloud.normals[indices[k]];
+    sum += n.dot(own) >= 0.0 ? n : Vec3d(-n);
+  }
+  const double norm = sum.norm();
+  return norm > 1e-12 ? Vec3d(sum / norm) : own;
+}
 
 std::optional<IcpTarget::Neighbour> IcpTarget::nearest(const Vec3d& p_target,
                                                        double max_distance_m) const {
@@ -459,7 +508,8 @@ IcpResult alignPointToPlane(const PointCloud& source, const IcpTarget& target,
       valid.points.empty() ? 0.0 : double(final_eq.pairs) / double(valid.points.size());
   result.inlier_rmse_m =
       final_eq.pairs > 0 ? std::sqrt(final_eq.sum_squared_residual / double(final_eq.pairs)) : 0.0;
-  const Spectrum s = spectrum(final_eq.H0);
+  const Spectrum s = spectrum(
+      degeneracyHessian(valid, target, matches, final_eq, T, config.degeneracy_neighbours));
   result.hessian_eigenvalues = s.values;
   result.eigenvalue_ratio = s.ratio;
   result.weakest_direction = s.vectors.col(0);

@@ -22,7 +22,12 @@
 // Degeneracy: at the solution, H0 = sum J^T J over the inliers (unweighted, same scaled
 // Jacobian) is decomposed; if lambda_min / lambda_max < min_eigenvalue_ratio the alignment is
 // under-constrained along the eigenvector of lambda_min (a single plane leaves 3 directions
-// free, two parallel walls 3, a corridor with its floor 1) and is reported as a failure.
+// free, two parallel walls 3, a corridor with its floor 1) and is reported as a failure. In
+// H0 each target normal is the mean of the normals of its degeneracy_neighbours nearest target
+// points: the noise of TSDF normals (a few degrees, more at range) otherwise adds constraints
+// that the geometry does not have, and a corridor of noisy stereo surfaces passes for a
+// constrained scene (docs/benchmarks.md, "ICP (align layer)"). Averaging normals never adds a
+// constraint: a motion orthogonal to every normal stays orthogonal to their means.
 //
 // Safety: a step that is not finite, or that would take the estimate farther than
 // max_translation_m (displacement of the source centroid) or max_rotation_rad from the initial
@@ -30,9 +35,10 @@
 // On any failure the result holds the initial guess.
 //
 // Measured eigenvalue ratios (tests/align/test_icp.cpp, 5 cm voxels): the furnished room
-// 0.28; a corridor (two walls and a floor) with one 0.6 m box 0.027, with one 0.2 m ball 0.012;
-// a plane, two parallel walls, a bare corridor: 0 (below 1e-3 with a few degrees of normal
-// noise). The default threshold 0.01 sits between them.
+// 0.27; a corridor (two walls and a floor) with one 0.6 m box 0.029, with one 0.2 m ball 0.012;
+// a plane, two parallel walls, a bare corridor: 0, and 1e-4 to 2e-4 with 5 degrees of normal
+// noise (2e-3 to 4e-3 with the raw normals). Carpark patch pairs (bench/icp_bench.cpp) that
+// align well: 0.024 to 0.13. The default threshold 0.01 sits between them.
 
 #include <cstddef>
 #include <memory>
@@ -69,6 +75,7 @@ struct IcpConfig {
   std::size_t min_correspondences = 50;
   double min_fitness = 0.2;            // inlier fraction of the source points
   double min_eigenvalue_ratio = 0.01;  // lambda_min / lambda_max of H0 (see above)
+  int degeneracy_neighbours = 16;      // normals averaged in H0 (1: the raw normals)
   double max_translation_m = 1.0;      // trust region around the initial guess
   double max_rotation_rad = 0.5;
   int num_threads = 1;  // correspondence search: 0 all cores (oneTBB), 1 single thread
@@ -101,8 +108,8 @@ struct IcpResult {
   std::size_t num_correspondences = 0;  // inliers
   double fitness = 0.0;                 // num_correspondences / num_source_points
   double inlier_rmse_m = 0.0;           // RMS point-to-plane residual of the inliers
-  // Eigenvalues of the scaled H0 (ascending), their ratio, and the eigenvector of the
-  // smallest: (rotation * L, translation), the least constrained motion.
+  // Eigenvalues of the scaled H0 with averaged normals (ascending), their ratio, and the
+  // eigenvector of the smallest: (rotation * L, translation), the least constrained motion.
   Eigen::Matrix<double, 6, 1> hessian_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   double eigenvalue_ratio = 0.0;
   Eigen::Matrix<double, 6, 1> weakest_direction = Eigen::Matrix<double, 6, 1>::Zero();
@@ -126,6 +133,11 @@ class IcpTarget {
 
   [[nodiscard]] const PointCloud& cloud() const;
   [[nodiscard]] std::size_t size() const { return cloud().size(); }
+
+  // The mean of the normals of the `neighbours` target points nearest point `index` (itself
+  // included), each flipped to agree with the point's own normal, normalised; the point's
+  // own normal for neighbours <= 1. Throws std::out_of_range for an index beyond size().
+  [[nodiscard]] Vec3d smoothedNormal(std::size_t index, int neighbours) const;
 
   struct Neighbour {
     std::size_t index = 0;  // into cloud()
