@@ -52,3 +52,21 @@ hobos_warnings(lazy_prm_bench)
 add_executable(explore_grid_bench explore_grid_bench.cpp)
 target_link_libraries(explore_grid_bench PRIVATE hobos::explore CLI11::CLI11)
 hobos_warnings(explore_grid_bench)
+
+# icp_bench: the align layer's point-to-plane ICP on carpark patch pairs, against Open3D's
+# RegistrationICP when Open3D is found (HOBOS only otherwise).
+add_executable(icp_bench icp_bench.cpp)
+target_link_libraries(icp_bench PRIVATE hobos::align hobos::sim CLI11::CLI11)
+hobos_warnings(icp_bench)
+if(Open3D_FOUND AND OpenMP_CXX_FOUND)
+  message(STATUS "icp_bench: comparing against Open3D ${Open3D_VERSION}")
+  # As for tsdf_vs_open3d: only this object sees Open3D's headers.
+  add_library(icp_bench_open3d OBJECT open3d_icp_runner.cpp)
+  target_link_libraries(icp_bench_open3d PRIVATE hobos::core Open3D::Open3D OpenMP::OpenMP_CXX)
+  target_compile_options(icp_bench_open3d PRIVATE -Wall -Wextra)
+  target_compile_definitions(icp_bench PRIVATE HOBOS_WITH_OPEN3D)
+  target_link_libraries(icp_bench PRIVATE icp_bench_open3d $<LINK_ONLY:Open3D::Open3D>
+                                          $<LINK_ONLY:OpenMP::OpenMP_CXX>)
+else()
+  message(STATUS "icp_bench: Open3D (or OpenMP) not found, building the HOBOS-only variant")
+endif()
