@@ -57,8 +57,8 @@ enum class RobustKernel { kNone, kHuber, kTukey };
 
 struct IcpConfig {
   int max_iterations = 40;
-  // Correspondence distance schedule: from max down to min by `shrink` per iteration
-  // (shrink 1 or max == min: a fixed distance). Fitness and inliers use the final (min) one.
+  // Correspondence distance schedule: from max down to min by `shrink` per iteration (a
+  // fixed distance: shrink 1 with min == max). Fitness and inliers use the final (min) one.
   double max_correspondence_m = 0.5;
   double min_correspondence_m = 0.1;
   double correspondence_shrink = 0.8;  // in (0, 1]
