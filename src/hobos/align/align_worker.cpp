@@ -1,0 +1,108 @@
+#include "hobos/align/align_worker.h"
+
+namespace hobos::align {
+
+AlignWorker::AlignWorker(PatchAlignerConfig config, AlignMode mode)
+    : mode_(mode), aligner_(std::move(config)) {
+  if (mode_ == AlignMode::kBackground) thread_ = std::thread([this] { run(); });
+}
+
+AlignWorker::~AlignWorker() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void AlignWorker::run() {
+  for (;;) {
+    std::optional<AlignmentJob> job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || job_.has_value(); });
+      if (stop_) return;
+      job = std::move(job_);
+      job_.reset();
+    }
+    std::optional<AlignmentResult> result;
+    std::exception_ptr error;
+    try {
+      result = aligner_.compute(std::move(*job));
+    } catch (...) {
+      error = std::current_exception();
+    }
+    {
+      std::lock_guard lock(mutex_);
+      result_ = std::move(result);
+      error_ = error;
+    }
+    wake_.notify_all();
+  }
+}
+
+void AlignWorker::startNext(manifold::ManifoldMap& map) {
+  while (!in_flight_ && !queue_.empty()) {
+    const PatchKey key = queue_.front();
+    queue_.pop_front();
+    const manifold::Patch* patch = map.privateMap().find(key);
+    if (patch == nullptr || patch->active) continue;  // gone (or never terminated)
+    AlignmentJob job = aligner_.prepare(map, key);
+    {
+      std::lock_guard lock(mutex_);
+      job_ = std::move(job);
+    }
+    in_flight_ = true;
+    wake_.notify_all();
+  }
+}
+
+std::vector<AlignmentRecord> AlignWorker::poll(manifold::ManifoldMap& map) {
+  std::vector<AlignmentRecord> done;
+  if (mode_ == AlignMode::kSynchronous) {
+    while (!queue_.empty()) {
+      const PatchKey key = queue_.front();
+      queue_.pop_front();
+      const manifold::Patch* patch = map.privateMap().find(key);
+      if (patch != nullptr && !patch->active) done.push_back(aligner_.align(map, key));
+    }
+    return done;
+  }
+  if (in_flight_) {
+    std::optional<AlignmentResult> result;
+    std::exception_ptr error;
+    {
+      std::lock_guard lock(mutex_);
+      result = std::move(result_);
+      result_.reset();
+      error = error_;
+      error_ = nullptr;
+    }
+    if (error) {
+      in_flight_ = false;
+      std::rethrow_exception(error);
+    }
+    if (result) {
+      in_flight_ = false;
+      done.push_back(aligner_.apply(map, std::move(*result)));
+    }
+  }
+  startNext(map);
+  return done;
+}
+
+std::vector<AlignmentRecord> AlignWorker::drain(manifold::ManifoldMap& map) {
+  std::vector<AlignmentRecord> done = poll(map);
+  while (pending() > 0) {
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return result_.has_value() || error_ != nullptr; });
+    }
+    for (AlignmentRecord& record : poll(map)) done.push_back(std::move(record));
+  }
+  return done;
+}
+
+}  // namespace hobos::align

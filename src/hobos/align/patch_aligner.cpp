@@ -1,0 +1,169 @@
+#include "hobos/align/patch_aligner.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace hobos::align {
+
+namespace {
+
+bool fail(std::string* error, const std::string& reason) {
+  if (error) *error = reason;
+  return false;
+}
+
+Aabb grown(const Aabb& box, double margin_m) {
+  Aabb out = box;
+  if (out.empty()) return out;
+  out.min.array() -= margin_m;
+  out.max.array() += margin_m;
+  return out;
+}
+
+// The share of the source's blocks whose centres lie in the target's box (in the target's
+// frame: the box of its blocks, not the larger world box of that box turned).
+double blocksInside(const manifold::Patch& source, const manifold::Patch& target) {
+  if (source.tsdf.numBlocks() == 0) return 0.0;
+  const Transform T_target_source = target.T_world_patch.inverse() * source.T_world_patch;
+  const Vec3d half_block = Vec3d::Constant(0.5 * source.tsdf.blockSize());
+  std::size_t inside = 0;
+  for (const auto& [index, block] : source.tsdf.blocks())
+    inside += target.bounds_patch.contains(T_target_source *
+                                           (source.tsdf.blockOrigin(index) + half_block));
+  return double(inside) / double(source.tsdf.numBlocks());
+}
+
+}  // namespace
+
+bool PatchAlignerConfig::isValid(std::string* error) const {
+  if (!sampling.isValid(error) || !icp.isValid(error)) return false;
+  if (!(target_margin_m >= 0.0) || !std::isfinite(target_margin_m))
+    return fail(error, "target_margin_m must be finite and >= 0");
+  if (!(max_inlier_rmse_m > 0.0)) return fail(error, "max_inlier_rmse_m must be > 0");
+  if (!(fuse_min_overlap_fraction >= 0.0 && fuse_min_overlap_fraction <= 1.0))
+    return fail(error, "fuse_min_overlap_fraction must be in [0, 1]");
+  if (reference.min_own_patch_gap < 1)
+    return fail(error, "reference.min_own_patch_gap must be >= 1");
+  if (!(reference.min_overlap_m3 >= 0.0) || !(reference.min_overlap_fraction >= 0.0))
+    return fail(error, "reference overlaps must be >= 0");
+  return true;
+}
+
+const char* toString(AlignmentOutcome outcome) {
+  switch (outcome) {
+    case AlignmentOutcome::kNoReference:
+      return "no reference";
+    case AlignmentOutcome::kIcpFailed:
+      return "ICP failed";
+    case AlignmentOutcome::kCorrected:
+      return "corrected";
+    case AlignmentOutcome::kFused:
+      return "fused";
+  }
+  return "unknown";
+}
+
+PatchAligner::PatchAligner(PatchAlignerConfig config) : config_(std::move(config)) {
+  std::string error;
+  if (!config_.isValid(&error)) throw std::invalid_argument("patch aligner config: " + error);
+}
+
+AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& key) const {
+  manifold::Patch* candidate = map.privateMap().find(key);
+  if (candidate == nullptr || candidate->active)
+    throw std::invalid_argument("patch alignment: the candidate is not a terminated own patch");
+  AlignmentJob job;
+  job.candidate_key = key;
+  job.T_world_patch_before = candidate->T_world_patch;
+  // Algorithm 1: "Correct P_i by T_corr".
+  candidate->T_world_patch = T_corr_ * candidate->T_world_patch;
+  job.reference = findReferencePatch(map, *candidate, config_.reference);
+  job.candidate = std::make_unique<manifold::Patch>(*candidate);
+  if (job.reference) {
+    const manifold::Patch* reference = job.reference->own
+                                           ? map.privateMap().find(job.reference->key)
+                                           : map.publicMap().find(job.reference->key);
+    job.reference_patch = std::make_unique<manifold::Patch>(*reference);
+    job.reference_generation = reference->tsdf.generation();
+  }
+  return job;
+}
+
+AlignmentResult PatchAligner::compute(AlignmentJob job) const {
+  const auto start = std::chrono::steady_clock::now();
+  AlignmentResult result;
+  AlignmentRecord& record = result.record;
+  record.candidate = job.candidate_key;
+  record.reference = job.reference;
+  result.reference_generation = job.reference_generation;
+  record.T_world_patch_before = job.T_world_patch_before;
+  const manifold::Patch& candidate = *job.candidate;
+  record.T_world_patch_after = candidate.T_world_patch;
+  if (job.reference) {
+    const manifold::Patch& reference = *job.reference_patch;
+    // "Extract the surfaces of each part in the overlapping area using marching cubes".
+    const Aabb overlap = job.reference->overlap_world;
+    const PointCloud source_patch = surfaceSamplesInWorldBox(candidate, overlap, config_.sampling);
+    const PointCloud target_world =
+        transformed(surfaceSamplesInWorldBox(reference, grown(overlap, config_.target_margin_m),
+                                             config_.sampling),
+                    reference.T_world_patch);
+    record.source_points = source_patch.size();
+    record.target_points = target_world.size();
+    // "Compute the correction transform T_W<-W' by ICP" (source in the candidate's frame,
+    // target in the world frame, from the pre-corrected pose).
+    record.icp = alignPointToPlane(source_patch, IcpTarget(target_world), candidate.T_world_patch,
+                                   config_.icp);
+    const bool trusted = record.icp.ok() && record.icp.inlier_rmse_m <= config_.max_inlier_rmse_m;
+    record.outcome = trusted ? AlignmentOutcome::kCorrected : AlignmentOutcome::kIcpFailed;
+    if (trusted) {
+      record.T_correction = record.icp.T_target_source * candidate.T_world_patch.inverse();
+      record.T_world_patch_after = record.icp.T_target_source;
+      job.candidate->T_world_patch = record.icp.T_target_source;
+      // "If P_i and P_j have enough overlap then fuse P_i into P_j".
+      if (config_.fuse && job.reference->own &&
+          blocksInside(*job.candidate, reference) >= config_.fuse_min_overlap_fraction) {
+        record.fusion = fusePatch(*job.candidate, *job.reference_patch, config_.fusion);
+        result.fused_reference = std::move(job.reference_patch);
+        record.outcome = AlignmentOutcome::kFused;
+      }
+    }
+  }
+  record.compute_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult result) {
+  AlignmentRecord& record = result.record;
+  manifold::Patch* candidate = map.privateMap().find(record.candidate);
+  if (candidate == nullptr) return record;  // deleted meanwhile
+  if (record.outcome == AlignmentOutcome::kCorrected ||
+      record.outcome == AlignmentOutcome::kFused) {
+    candidate->T_world_patch = record.T_world_patch_after;
+    T_corr_ = record.T_correction * T_corr_;  // T_corr <- T_W<-W' T_corr
+  }
+  if (record.outcome == AlignmentOutcome::kFused) {
+    const manifold::Patch* reference = map.privateMap().find(record.reference->key);
+    const bool unchanged =
+        reference != nullptr && !reference->active &&
+        reference->tsdf.generation() == result.reference_generation &&
+        reference->T_world_patch.matrix() == result.fused_reference->T_world_patch.matrix();
+    if (unchanged) {
+      map.privateMap().insert(std::move(result.fused_reference));
+      map.privateMap().erase(record.candidate);
+    } else {
+      record.outcome = AlignmentOutcome::kCorrected;
+      record.fusion = {};
+    }
+  }
+  record.T_corr = T_corr_;
+  return record;
+}
+
+AlignmentRecord PatchAligner::align(manifold::ManifoldMap& map, const PatchKey& candidate) {
+  return apply(map, compute(prepare(map, candidate)));
+}
+
+}  // namespace hobos::align

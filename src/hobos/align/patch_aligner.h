@@ -1,0 +1,121 @@
+#pragma once
+// Algorithm 1 of paper 000 (Section IV-C), the patch alignment procedure:
+//
+//   T_corr is initialized to the identity;
+//   foreach new candidate patch P_i:
+//     correct P_i by T_corr;
+//     find the best reference patch P_j with AABB;           (reference_search.h)
+//     extract the surfaces of both in the overlapping area;  (surface_samples.h)
+//     compute the correction T_W<-W' by ICP;                 (icp.h)
+//     if ICP converges:
+//       correct P_i by T_W<-W';  T_corr <- T_W<-W' T_corr;
+//       if P_i and P_j overlap enough: fuse P_i into P_j and delete P_i  (patch_fusion.h)
+//
+// This only corrects the map afterwards ("posterior" corrections); localization is not
+// changed. A patch is fused only into this robot's own patches: the other robots' patches
+// belong to them (they change them and send them), so a public reference only corrects the
+// candidate's pose.
+//
+// One alignment is split in three so that the expensive middle can run beside mapping
+// (align_worker.h): prepare() and apply() touch the map and must run where the map is
+// written; compute() works on copies and may run on any thread. align() runs all three.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "hobos/align/icp.h"
+#include "hobos/align/patch_fusion.h"
+#include "hobos/align/reference_search.h"
+#include "hobos/align/surface_samples.h"
+#include "hobos/manifold/manifold_map.h"
+
+namespace hobos::align {
+
+struct PatchAlignerConfig {
+  ReferenceSearchConfig reference;
+  SurfaceSamplingConfig sampling{.min_weight = 1e-6f, .downsample_cell_m = 0.05};
+  IcpConfig icp;
+  // The reference is sampled in the overlap grown by this margin, so that points of a
+  // drifted candidate still find their surface (ICP's largest correspondence distance).
+  double target_margin_m = 0.5;
+  // A converged ICP whose inliers lie farther than this from the reference surface (RMS) is
+  // not trusted: two views of different surfaces that happen to converge.
+  double max_inlier_rmse_m = 0.03;
+  bool fuse = true;
+  // Fusion needs this share of the corrected candidate's blocks inside the reference's box.
+  double fuse_min_overlap_fraction = 0.5;
+  FusionConfig fusion;
+
+  [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+enum class AlignmentOutcome : std::uint8_t {
+  kNoReference,  // no patch overlaps enough: the patch keeps its pre-corrected pose
+  kIcpFailed,    // ICP failed or was not trusted: the patch keeps its pre-corrected pose
+  kCorrected,    // the patch was moved by the ICP correction
+  kFused,        // corrected, then fused into its (own) reference and deleted
+};
+[[nodiscard]] const char* toString(AlignmentOutcome outcome);
+
+// What happened to one candidate.
+struct AlignmentRecord {
+  PatchKey candidate;
+  std::optional<ReferenceMatch> reference;
+  AlignmentOutcome outcome = AlignmentOutcome::kNoReference;
+  IcpResult icp;                                           // meaningful when there is a reference
+  std::size_t source_points = 0, target_points = 0;        // surface samples given to ICP
+  Transform T_world_patch_before = Transform::Identity();  // pose at termination
+  Transform T_world_patch_after = Transform::Identity();   // pose of its data after alignment
+  Transform T_correction = Transform::Identity();          // T_W<-W' of ICP (identity if none)
+  Transform T_corr = Transform::Identity();                // the accumulated correction after it
+  FusionStats fusion;
+  double compute_time_s = 0.0;  // sampling, ICP and fusion (wall clock, for benchmarks)
+};
+
+// The copies one alignment works on (made by prepare()).
+struct AlignmentJob {
+  PatchKey candidate_key;
+  Transform T_world_patch_before = Transform::Identity();
+  std::unique_ptr<manifold::Patch> candidate;  // pre-corrected by T_corr
+  std::optional<ReferenceMatch> reference;
+  std::unique_ptr<manifold::Patch> reference_patch;
+  std::uint64_t reference_generation = 0;  // of the original, to detect a change meanwhile
+};
+
+struct AlignmentResult {
+  AlignmentRecord record;
+  std::unique_ptr<manifold::Patch> fused_reference;  // the reference with the candidate in it
+  std::uint64_t reference_generation = 0;            // of the reference that was copied
+};
+
+class PatchAligner {
+ public:
+  // Throws std::invalid_argument on an invalid config.
+  explicit PatchAligner(PatchAlignerConfig config = {});
+
+  [[nodiscard]] const PatchAlignerConfig& config() const { return config_; }
+  // T_corr: every correction so far, combined.
+  [[nodiscard]] const Transform& T_corr() const { return T_corr_; }
+
+  // Pre-corrects the candidate (a terminated patch of the private map) by T_corr, finds its
+  // reference and copies both. Throws std::invalid_argument if the candidate is not a
+  // terminated private patch.
+  [[nodiscard]] AlignmentJob prepare(manifold::ManifoldMap& map, const PatchKey& candidate) const;
+  // Samples the surfaces, runs ICP and fuses, on the job's copies only.
+  [[nodiscard]] AlignmentResult compute(AlignmentJob job) const;
+  // Moves (or fuses and deletes) the candidate and updates T_corr. A candidate deleted
+  // meanwhile is skipped; a reference changed meanwhile is not fused into (the candidate is
+  // still corrected).
+  AlignmentRecord apply(manifold::ManifoldMap& map, AlignmentResult result);
+
+  // prepare, compute and apply at once.
+  AlignmentRecord align(manifold::ManifoldMap& map, const PatchKey& candidate);
+
+ private:
+  PatchAlignerConfig config_;
+  Transform T_corr_ = Transform::Identity();
+};
+
+}  // namespace hobos::align
