@@ -14,6 +14,7 @@
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/io/world_file.h"
+#include "hobos/mission/align_experiment.h"
 #include "hobos/mission/explore_experiment.h"
 #include "hobos/mission/explore_outputs.h"
 #include "hobos/mission/map_job.h"
@@ -205,6 +206,7 @@ struct SimOptions {
   int laps = 1;
   bool true_poses = false;
   double drift_percent = 1.0;
+  bool align = false;
   float voxel_m = 0.05f;
   float truncation_m = 0.5f;
   std::vector<int> save_frames = {10};
@@ -234,6 +236,9 @@ void addSimCommand(CLI::App& app, SimOptions& o) {
   sim->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
       ->check(CLI::Range(0.0, 50.0))
       ->capture_default_str();
+  sim->add_flag("--align", o.align,
+                "Align and fuse every terminated patch (Algorithm 1) in a background thread; "
+                "writes the corrected trajectories and alignments.csv");
   sim->add_option("--voxel", o.voxel_m, "Voxel size in metres")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -260,6 +265,7 @@ int runSim(const SimOptions& o) {
   config.map_with_true_poses = o.true_poses;
   config.saved_frames = o.save_frames;
   config.odometry.drift_percent = o.drift_percent;
+  config.align_patches = o.align;
   config.map.voxel_size_m = o.voxel_m;
   config.map.integrator.truncation_m = o.truncation_m;
   std::printf("world %s: %zu triangles, %d robot(s), route '%s' x%d\n", world.name.c_str(),
@@ -277,6 +283,15 @@ int runSim(const SimOptions& o) {
         run.name.c_str(), run.depth_frames, run.trajectory.length_m, run.trajectory.final_error_m,
         run.accuracy.mean_error_m, 100.0 * run.accuracy.completeness,
         run.collided ? " (collided)" : "");
+  for (const mission::RobotRun& run : result.robots) {
+    if (!o.align) break;
+    const mission::AlignmentSummary a = mission::summarizeAlignments(run.alignments);
+    std::printf(
+        "%s: %zu patches aligned (%zu corrected, %zu fused, %zu without reference, %zu ICP "
+        "failures, %zu rejected), %.3f s median per patch; corrected end error %.2f m\n",
+        run.name.c_str(), a.patches, a.corrected, a.fused, a.no_reference, a.icp_failed, a.rejected,
+        a.median_time_s, run.corrected.final_error_m);
+  }
   std::printf(
       "simulated %.1f s in %.1f s wall time (%.1fx real time), metrics %.1f s; wrote "
       "%s/metrics.json\n",
@@ -413,9 +428,104 @@ struct BenchExploreOptions {
   fs::path out = "hobos-bench-explore";
 };
 
-void addBenchCommand(CLI::App& app, BenchExploreOptions& o) {
+struct BenchAlignOptions {
+  std::string world = "storage";
+  std::uint64_t world_seed = 1;
+  std::string route = "loop";
+  int laps = 2;
+  std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
+  double drift_percent = 1.0;
+  double yaw_walk_deg_per_sqrt_m = 0.5;
+  std::string mode = "background";
+  bool target_all = false;
+  double capture_m = 0.5;
+  fs::path out = "hobos-bench-align";
+};
+
+void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
+  CLI::App* cmd = bench.add_subcommand(
+      "align",
+      "Paper 000's map alignment experiment (Figs. 4 and 5): a double loop with drifting "
+      "odometry, mapped without and with Algorithm 1; writes runs.csv, table.md and each "
+      "mission's outputs");
+  cmd->add_option("--world", o.world, "A world generator or a world file (.yaml) with the route")
+      ->capture_default_str();
+  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
+      ->capture_default_str();
+  cmd->add_option("--route", o.route, "The closed route to drive")->capture_default_str();
+  cmd->add_option("--laps", o.laps, "Laps (2: the paper's double loop)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--seeds", o.seeds, "Seeds of the noise and the odometry, one run each")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  cmd->add_option("--yaw-walk", o.yaw_walk_deg_per_sqrt_m,
+                  "Odometry heading random walk, degrees per square root of metre")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_flag("--target-all", o.target_all,
+                "ICP against every overlapping patch, not only the reference");
+  cmd->add_option("--capture", o.capture_m, "ICP's first correspondence distance, metres")
+      ->check(CLI::Range(0.1, 5.0))
+      ->capture_default_str();
+  cmd->add_option("--mode", o.mode, "Alignment beside mapping (background) or inline (sync)")
+      ->check(CLI::IsMember({"background", "sync"}))
+      ->capture_default_str();
+  cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+}
+
+int runBenchAlign(const BenchAlignOptions& o) {
+  const fs::path world_path(o.world);
+  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
+                               ? io::loadWorldFile(world_path)
+                               : sim::generateWorld(o.world, o.world_seed);
+  mission::AlignExperimentConfig config;
+  config.mission.route = o.route;
+  config.mission.laps = o.laps;
+  config.mission.odometry.drift_percent = o.drift_percent;
+  config.mission.odometry.yaw_walk_deg_per_sqrt_m = o.yaw_walk_deg_per_sqrt_m;
+  config.mission.align_mode =
+      o.mode == "sync" ? align::AlignMode::kSynchronous : align::AlignMode::kBackground;
+  config.mission.alignment.target_all_overlapping = o.target_all;
+  config.mission.alignment.icp.max_correspondence_m = o.capture_m;
+  config.mission.alignment.target_margin_m = o.capture_m;
+  config.mission.alignment.icp.max_translation_m = std::max(1.0, 1.5 * o.capture_m);
+  config.mission.saved_frames.clear();
+  config.seeds = o.seeds;
+  config.out = o.out;
+  fs::create_directories(o.out);
+  std::printf("world %s, route '%s' x%d, %zu seed(s), drift %.2f%% + %.2f deg/sqrt(m)\n",
+              world.name.c_str(), o.route.c_str(), o.laps, o.seeds.size(), o.drift_percent,
+              o.yaw_walk_deg_per_sqrt_m);
+  std::fflush(stdout);
+  std::vector<mission::AlignRunSummary> done;
+  const auto runs = mission::runAlignExperiment(
+      world, config, [&](const mission::AlignRunSummary& r, int n, int total) {
+        std::printf(
+            "[%d/%d] seed %llu: %.1f m, end drift %.3f m -> %.3f m, map error %.4f m -> %.4f m, "
+            "%.3f s per patch (median)\n",
+            n, total, static_cast<unsigned long long>(r.seed), r.length_m, r.odometry.final_error_m,
+            r.corrected.final_error_m, r.map_odometry.mean_error_m, r.map_aligned.mean_error_m,
+            r.alignment.median_time_s);
+        std::fflush(stdout);
+        done.push_back(r);
+        io::writeFileAtomically(o.out / "runs.csv",
+                                [&](std::ostream& f) { f << mission::alignRunsCsv(done); });
+      });
+  const std::string table = mission::alignTableMarkdown(runs);
+  io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
+  std::printf("\n%s\nwrote %s/runs.csv, %s/table.md and seed-*/{odometry,aligned}/\n",
+              table.c_str(), o.out.c_str(), o.out.c_str());
+  return 0;
+}
+
+void addBenchCommand(CLI::App& app, BenchExploreOptions& o, BenchAlignOptions& align_options) {
   CLI::App* bench = app.add_subcommand("bench", "Experiments that measure HOBOS");
   bench->require_subcommand(1);
+  addBenchAlignCommand(*bench, align_options);
   CLI::App* cmd = bench->add_subcommand(
       "explore",
       "Paper 000's Table I: missions from random starts for each strategy and team size, "
@@ -504,13 +614,18 @@ int main(int argc, char** argv) {
   ExploreOptions explore_options;
   addExploreCommand(app, explore_options);
   BenchExploreOptions bench_explore_options;
-  addBenchCommand(app, bench_explore_options);
+  BenchAlignOptions bench_align_options;
+  addBenchCommand(app, bench_explore_options, bench_align_options);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("map")) return runMap(map_options);
     if (app.got_subcommand("sim")) return runSim(sim_options);
     if (app.got_subcommand("explore")) return runExplore(explore_options);
-    if (app.got_subcommand("bench")) return runBenchExplore(bench_explore_options);
+    if (app.got_subcommand("bench")) {
+      if (app.get_subcommand("bench")->got_subcommand("align"))
+        return runBenchAlign(bench_align_options);
+      return runBenchExplore(bench_explore_options);
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "hobos: %s\n", e.what());
     return 2;

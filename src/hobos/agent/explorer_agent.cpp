@@ -50,6 +50,8 @@ bool ExplorerAgentConfig::isValid(std::string* error) const {
   if (!(t_go_margin_s >= 0.0)) return fail("t_go_margin_s must be >= 0");
   if (!(stall_timeout_s > 0.0)) return fail("stall_timeout_s must be > 0");
   if (max_failed_views < 1) return fail("max_failed_views must be at least 1");
+  if (align_patches && !alignment.isValid(&inner)) return fail("alignment: " + inner);
+  if (align_apply_after_frames < 0) return fail("align_apply_after_frames must be >= 0");
   return true;
 }
 
@@ -93,6 +95,8 @@ ExplorerAgent::ExplorerAgent(RobotId id, const Aabb& box_world, const Transform&
   space.seed = 1000003ULL * (id + 1);
   planner_ = makePlanner(config.planner, space, config.grid_cell_m / 2.0,
                          [this](const Vec3d& p) { return planningFree(p); });
+  if (config.align_patches)
+    aligner_ = std::make_unique<align::AlignWorker>(config.alignment, config.align_mode);
 }
 
 ExplorerAgent::~ExplorerAgent() = default;
@@ -122,17 +126,68 @@ void ExplorerAgent::onDepth(double time_s, const DepthImage& depth,
   const Transform T = T_world_camera();
   const manifold::FrameResult frame =
       map_.privateMap().integrate(manifold::DepthFrame{depth, intrinsics, T, time_s});
-  query_->refresh();
-  // "The local patches ... are broadcasted ... as soon as they are completed."
+  ++depth_frames_;
+  frame_poses_.push_back({time_s, sim::toTransform(pose_, floor_z_m_), frame.patch});
+  // "The local patches ... are broadcasted ... as soon as they are completed" (after their
+  // alignment, when there is one).
   if (frame.terminated) {
-    if (const manifold::Patch* patch = map_.privateMap().find(frame.terminated->key)) {
-      outbox_.push_back({MessageKind::kPatch, id_, time_s,
-                         manifold::encodePatchUpdate(manifold::makePatchUpdate(*patch, 0))});
+    if (aligner_) {
+      aligner_->submit(frame.terminated->key);
+      submitted_at_frame_.push_back(depth_frames_);
+    } else if (const manifold::Patch* patch = map_.privateMap().find(frame.terminated->key)) {
+      sendPatch(time_s, *patch);
     }
   }
+  if (aligner_) {
+    const std::size_t delay = std::size_t(config_.align_apply_after_frames);
+    applyAlignments(time_s, delay > 0 && !submitted_at_frame_.empty() &&
+                                depth_frames_ >= submitted_at_frame_.front() + delay);
+  }
+  query_->refresh();
   pending_depth_ = depth;
   pending_intrinsics_ = intrinsics;
   pending_T_world_camera_ = T;
+}
+
+void ExplorerAgent::sendPatch(double time_s, const manifold::Patch& patch) {
+  auto [it, added] = sent_generation_.try_emplace(patch.key, 0);
+  outbox_.push_back({MessageKind::kPatch, id_, time_s,
+                     manifold::encodePatchUpdate(manifold::makePatchUpdate(patch, it->second))});
+  it->second = patch.tsdf.generation();
+}
+
+// Applies finished alignments (all submitted ones if `wait`) and sends what they changed: the
+// corrected patch, or the older patch it was fused into (only its changed blocks).
+void ExplorerAgent::applyAlignments(double time_s, bool wait) {
+  std::vector<align::AlignmentRecord> done = wait ? aligner_->drain(map_) : aligner_->poll(map_);
+  for (align::AlignmentRecord& record : done) {
+    if (!submitted_at_frame_.empty()) submitted_at_frame_.erase(submitted_at_frame_.begin());
+    corrections_.record(record);
+    const PatchKey sent = record.outcome == align::AlignmentOutcome::kFused ? record.reference->key
+                                                                            : record.candidate;
+    if (const manifold::Patch* patch = map_.privateMap().find(sent)) sendPatch(time_s, *patch);
+    alignments_.push_back(std::move(record));
+  }
+}
+
+void ExplorerAgent::finishAlignment(double time_s) {
+  if (!aligner_) return;
+  applyAlignments(time_s, true);
+  query_->refresh();
+}
+
+std::vector<std::pair<double, Transform>> ExplorerAgent::estimatedTrajectory() const {
+  std::vector<std::pair<double, Transform>> out;
+  for (const FramePose& f : frame_poses_) out.emplace_back(f.time_s, f.T_world_robot);
+  return out;
+}
+
+std::vector<std::pair<double, Transform>> ExplorerAgent::correctedTrajectory() const {
+  const Transform T_corr = aligner_ ? aligner_->T_corr() : Transform::Identity();
+  std::vector<std::pair<double, Transform>> out;
+  for (const FramePose& f : frame_poses_)
+    out.emplace_back(f.time_s, corrections_.of(f.patch, T_corr) * f.T_world_robot);
+  return out;
 }
 
 void ExplorerAgent::onMessage(const AgentMessage& message) {

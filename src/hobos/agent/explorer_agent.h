@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "hobos/agent/messages.h"
+#include "hobos/align/align_worker.h"
+#include "hobos/align/trajectory_correction.h"
 #include "hobos/explore/exploration_grid.h"
 #include "hobos/explore/next_best_view.h"
 #include "hobos/explore/sensor_marking.h"
@@ -61,6 +63,15 @@ struct ExplorerAgentConfig {
   // Giving up: after this many consecutive failed plans (turning a quarter between them), or
   // when the grid has not grown by min_progress_cells for stall_timeout_s. A view reached
   // with less growth than that is not chosen again.
+  // Algorithm 1 (paper 000, Section IV-C) on every terminated patch before it is sent: a
+  // background worker aligns it to the map and fuses it into an older own patch.
+  bool align_patches = false;
+  align::PatchAlignerConfig alignment;
+  align::AlignMode align_mode = align::AlignMode::kBackground;
+  // 0: an alignment is applied at the first depth frame after it finished (a real robot);
+  // n > 0: exactly n depth frames after its patch ended, waiting for it if it is late, so
+  // that a simulated mission replays the same whatever the machine's load.
+  int align_apply_after_frames = 0;
   int max_failed_views = 8;
   std::size_t min_progress_cells = 10;
   double stall_timeout_s = 60.0;
@@ -105,6 +116,16 @@ class ExplorerAgent {
   [[nodiscard]] const std::vector<Vec3d>& currentPath() const { return path_; }
   [[nodiscard]] std::size_t droppedMessages() const { return dropped_messages_; }
   [[nodiscard]] const ExplorerAgentConfig& config() const { return config_; }
+  // What Algorithm 1 did with each patch so far (align_patches only), in patch order.
+  [[nodiscard]] const std::vector<align::AlignmentRecord>& alignments() const {
+    return alignments_;
+  }
+  // The pose of each depth frame as the odometry gave it, and the same moved by the
+  // correction of the patch it went into (paper 000, Fig. 4), world frame.
+  [[nodiscard]] std::vector<std::pair<double, Transform>> estimatedTrajectory() const;
+  [[nodiscard]] std::vector<std::pair<double, Transform>> correctedTrajectory() const;
+  // Waits for the alignments in flight and applies them (e.g. at the end of a mission).
+  void finishAlignment(double time_s);
 
  private:
   [[nodiscard]] Transform T_world_camera() const;
@@ -117,6 +138,8 @@ class ExplorerAgent {
   [[nodiscard]] bool viewObsolete() const;
   void shareGrid(double time_s);
   void finish(const std::string& reason);
+  void applyAlignments(double time_s, bool wait);
+  void sendPatch(double time_s, const manifold::Patch& patch);
 
   RobotId id_;
   ExplorerAgentConfig config_;
@@ -155,6 +178,19 @@ class ExplorerAgent {
   std::uint64_t grid_sent_generation_ = 0;
   std::size_t dropped_messages_ = 0;
   std::string done_reason_;
+
+  std::unique_ptr<align::AlignWorker> aligner_;
+  std::vector<align::AlignmentRecord> alignments_;
+  align::PatchCorrections corrections_;
+  std::map<PatchKey, std::uint64_t> sent_generation_;  // of each own patch sent
+  std::vector<std::size_t> submitted_at_frame_;        // depth frame of each patch in the aligner
+  std::size_t depth_frames_ = 0;
+  struct FramePose {
+    double time_s;
+    Transform T_world_robot;
+    PatchKey patch;
+  };
+  std::vector<FramePose> frame_poses_;
 };
 
 [[nodiscard]] std::unique_ptr<plan::PathPlanner> makePlanner(PlannerKind kind,

@@ -34,6 +34,33 @@ double blocksInside(const manifold::Patch& source, const manifold::Patch& target
   return double(inside) / double(source.tsdf.numBlocks());
 }
 
+// The nearest rigid transform: products of many corrections drift away from orthonormal
+// (each product roughly triples the error of its factors) unless they are projected back.
+Transform rigidified(const Transform& T) {
+  Transform out = Transform::Identity();
+  out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  out.translation() = T.translation();
+  return out;
+}
+
+// A copy of the patch with only the blocks that overlap a world box.
+std::unique_ptr<manifold::Patch> croppedCopy(const manifold::Patch& patch, const Aabb& box_world) {
+  auto out =
+      std::make_unique<manifold::Patch>(patch.key, patch.T_world_patch, patch.tsdf.voxelSize());
+  out->active = patch.active;
+  out->lifetime = patch.lifetime;
+  const Aabb box_patch = box_world.transformed(patch.T_world_patch.inverse());
+  for (const auto& [index, block] : patch.tsdf.blocks()) {
+    Aabb block_box;
+    block_box.min = patch.tsdf.blockOrigin(index);
+    block_box.max = block_box.min + Vec3d::Constant(patch.tsdf.blockSize());
+    if (!block_box.intersection(box_patch).empty())
+      out->tsdf.insertBlock(index, std::make_unique<tsdf::Block>(*block));
+  }
+  out->bounds_patch = out->tsdf.bounds();
+  return out;
+}
+
 }  // namespace
 
 bool PatchAlignerConfig::isValid(std::string* error) const {
@@ -41,6 +68,7 @@ bool PatchAlignerConfig::isValid(std::string* error) const {
   if (!(target_margin_m >= 0.0) || !std::isfinite(target_margin_m))
     return fail(error, "target_margin_m must be finite and >= 0");
   if (!(max_inlier_rmse_m > 0.0)) return fail(error, "max_inlier_rmse_m must be > 0");
+  if (!(max_correction_rad > 0.0)) return fail(error, "max_correction_rad must be > 0");
   if (!(fuse_min_overlap_fraction >= 0.0 && fuse_min_overlap_fraction <= 1.0))
     return fail(error, "fuse_min_overlap_fraction must be in [0, 1]");
   if (reference.min_own_patch_gap < 1)
@@ -56,6 +84,8 @@ const char* toString(AlignmentOutcome outcome) {
       return "no reference";
     case AlignmentOutcome::kIcpFailed:
       return "ICP failed";
+    case AlignmentOutcome::kRejected:
+      return "rejected";
     case AlignmentOutcome::kCorrected:
       return "corrected";
     case AlignmentOutcome::kFused:
@@ -77,9 +107,19 @@ AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& k
   job.candidate_key = key;
   job.T_world_patch_before = candidate->T_world_patch;
   // Algorithm 1: "Correct P_i by T_corr".
-  candidate->T_world_patch = T_corr_ * candidate->T_world_patch;
-  job.reference = findReferencePatch(map, *candidate, config_.reference);
+  candidate->T_world_patch = rigidified(T_corr_ * candidate->T_world_patch);
+  const std::vector<ReferenceMatch> overlapping =
+      findOverlappingPatches(map, *candidate, config_.reference);
+  if (!overlapping.empty()) job.reference = overlapping.front();
   job.candidate = std::make_unique<manifold::Patch>(*candidate);
+  if (config_.target_all_overlapping) {
+    const Aabb box = grown(candidate->worldBounds(), config_.target_margin_m);
+    for (std::size_t i = 1; i < overlapping.size(); ++i) {
+      const ReferenceMatch& m = overlapping[i];
+      const manifold::Patch* p = m.own ? map.privateMap().find(m.key) : map.publicMap().find(m.key);
+      job.context.push_back(croppedCopy(*p, box));
+    }
+  }
   if (job.reference) {
     const manifold::Patch* reference = job.reference->own
                                            ? map.privateMap().find(job.reference->key)
@@ -105,22 +145,38 @@ AlignmentResult PatchAligner::compute(AlignmentJob job) const {
     // "Extract the surfaces of each part in the overlapping area using marching cubes".
     const Aabb overlap = job.reference->overlap_world;
     const PointCloud source_patch = surfaceSamplesInWorldBox(candidate, overlap, config_.sampling);
-    const PointCloud target_world =
+    PointCloud target_world =
         transformed(surfaceSamplesInWorldBox(reference, grown(overlap, config_.target_margin_m),
                                              config_.sampling),
                     reference.T_world_patch);
+    for (const std::unique_ptr<manifold::Patch>& other : job.context) {
+      const Aabb other_overlap = candidate.worldBounds().intersection(other->worldBounds());
+      const PointCloud more =
+          transformed(surfaceSamplesInWorldBox(
+                          *other, grown(other_overlap, config_.target_margin_m), config_.sampling),
+                      other->T_world_patch);
+      target_world.points.insert(target_world.points.end(), more.points.begin(), more.points.end());
+      target_world.normals.insert(target_world.normals.end(), more.normals.begin(),
+                                  more.normals.end());
+    }
     record.source_points = source_patch.size();
     record.target_points = target_world.size();
     // "Compute the correction transform T_W<-W' by ICP" (source in the candidate's frame,
     // target in the world frame, from the pre-corrected pose).
     record.icp = alignPointToPlane(source_patch, IcpTarget(target_world), candidate.T_world_patch,
                                    config_.icp);
-    const bool trusted = record.icp.ok() && record.icp.inlier_rmse_m <= config_.max_inlier_rmse_m;
-    record.outcome = trusted ? AlignmentOutcome::kCorrected : AlignmentOutcome::kIcpFailed;
-    if (trusted) {
-      record.T_correction = record.icp.T_target_source * candidate.T_world_patch.inverse();
-      record.T_world_patch_after = record.icp.T_target_source;
-      job.candidate->T_world_patch = record.icp.T_target_source;
+    const Transform T_correction =
+        rigidified(record.icp.T_target_source * candidate.T_world_patch.inverse());
+    const bool trusted =
+        record.icp.inlier_rmse_m <= config_.max_inlier_rmse_m &&
+        Eigen::AngleAxisd(T_correction.linear()).angle() <= config_.max_correction_rad;
+    record.outcome = !record.icp.ok() ? AlignmentOutcome::kIcpFailed
+                     : trusted        ? AlignmentOutcome::kCorrected
+                                      : AlignmentOutcome::kRejected;
+    if (record.outcome == AlignmentOutcome::kCorrected) {
+      record.T_correction = T_correction;
+      record.T_world_patch_after = rigidified(record.icp.T_target_source);
+      job.candidate->T_world_patch = record.T_world_patch_after;
       // "If P_i and P_j have enough overlap then fuse P_i into P_j".
       if (config_.fuse && job.reference->own &&
           blocksInside(*job.candidate, reference) >= config_.fuse_min_overlap_fraction) {
@@ -142,7 +198,7 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
   if (record.outcome == AlignmentOutcome::kCorrected ||
       record.outcome == AlignmentOutcome::kFused) {
     candidate->T_world_patch = record.T_world_patch_after;
-    T_corr_ = record.T_correction * T_corr_;  // T_corr <- T_W<-W' T_corr
+    T_corr_ = rigidified(record.T_correction * T_corr_);  // T_corr <- T_W<-W' T_corr
   }
   if (record.outcome == AlignmentOutcome::kFused) {
     const manifold::Patch* reference = map.privateMap().find(record.reference->key);

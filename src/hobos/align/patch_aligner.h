@@ -24,6 +24,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hobos/align/icp.h"
 #include "hobos/align/patch_fusion.h"
@@ -36,13 +37,25 @@ namespace hobos::align {
 struct PatchAlignerConfig {
   ReferenceSearchConfig reference;
   SurfaceSamplingConfig sampling{.min_weight = 1e-6f, .downsample_cell_m = 0.05};
-  IcpConfig icp;
+  // ICP as icp.h, but with at least 40% of the candidate's samples in the overlap on the
+  // reference's surface: a revisit along the same way sees the same surfaces (70-99% in the
+  // storage double loop, docs/benchmarks.md), while the other side of a rack of shelves or a
+  // row of repeated bays matches a little of everything.
+  IcpConfig icp{.min_fitness = 0.4};
+  // The ICP target: the reference's surfaces only (the paper), or those of every patch that
+  // overlaps the candidate enough, each in its overlap with it (the map around the candidate,
+  // not one patch of it; the candidate is still fused into the reference only).
+  bool target_all_overlapping = false;
   // The reference is sampled in the overlap grown by this margin, so that points of a
   // drifted candidate still find their surface (ICP's largest correspondence distance).
   double target_margin_m = 0.5;
-  // A converged ICP whose inliers lie farther than this from the reference surface (RMS) is
-  // not trusted: two views of different surfaces that happen to converge.
+  // A converged ICP is not trusted when its inliers lie farther than this from the reference
+  // surface (RMS: two views of different surfaces that happen to converge), or when its
+  // correction turns the patch by more than max_correction_rad: the heading of odometry drifts
+  // by a few degrees between revisits, and larger turns are repetitive structure (a row of
+  // racks, of pillars) matched to the wrong copy.
   double max_inlier_rmse_m = 0.03;
+  double max_correction_rad = 0.087;  // 5 degrees
   bool fuse = true;
   // Fusion needs this share of the corrected candidate's blocks inside the reference's box.
   double fuse_min_overlap_fraction = 0.5;
@@ -53,7 +66,8 @@ struct PatchAlignerConfig {
 
 enum class AlignmentOutcome : std::uint8_t {
   kNoReference,  // no patch overlaps enough: the patch keeps its pre-corrected pose
-  kIcpFailed,    // ICP failed or was not trusted: the patch keeps its pre-corrected pose
+  kIcpFailed,    // ICP failed: the patch keeps its pre-corrected pose
+  kRejected,     // ICP converged but was not trusted (see max_inlier_rmse_m): idem
   kCorrected,    // the patch was moved by the ICP correction
   kFused,        // corrected, then fused into its (own) reference and deleted
 };
@@ -82,6 +96,8 @@ struct AlignmentJob {
   std::optional<ReferenceMatch> reference;
   std::unique_ptr<manifold::Patch> reference_patch;
   std::uint64_t reference_generation = 0;  // of the original, to detect a change meanwhile
+  // With target_all_overlapping: the other overlapping patches, cropped to the candidate's box.
+  std::vector<std::unique_ptr<manifold::Patch>> context;
 };
 
 struct AlignmentResult {

@@ -1,6 +1,7 @@
 #include "hobos/align/reference_search.h"
 
 #include <algorithm>
+#include <vector>
 
 namespace hobos::align {
 
@@ -18,11 +19,11 @@ bool skipped(const manifold::Patch& other, const manifold::Patch& candidate, boo
 
 }  // namespace
 
-std::optional<ReferenceMatch> findReferencePatch(const manifold::ManifoldMap& map,
-                                                 const manifold::Patch& candidate,
-                                                 const ReferenceSearchConfig& config) {
+std::vector<ReferenceMatch> findOverlappingPatches(const manifold::ManifoldMap& map,
+                                                   const manifold::Patch& candidate,
+                                                   const ReferenceSearchConfig& config) {
   const Aabb box = candidate.worldBounds();
-  std::optional<ReferenceMatch> best;
+  std::vector<ReferenceMatch> matches;
   auto consider = [&](const manifold::Patch& other, bool own) {
     if (skipped(other, candidate, own, config)) return;
     const Aabb other_box = other.worldBounds();
@@ -31,14 +32,22 @@ std::optional<ReferenceMatch> findReferencePatch(const manifold::ManifoldMap& ma
     const double smaller = std::min(box.volume(), other_box.volume());
     const double fraction = smaller > 0.0 ? volume / smaller : 0.0;
     if (volume < config.min_overlap_m3 || fraction < config.min_overlap_fraction) return;
-    if (best &&
-        (volume < best->overlap_m3 || (volume == best->overlap_m3 && best->key < other.key)))
-      return;
-    best = ReferenceMatch{other.key, own, overlap, volume, fraction};
+    matches.push_back(ReferenceMatch{other.key, own, overlap, volume, fraction});
   };
   for (const auto& [key, patch] : map.privateMap().patches()) consider(*patch, true);
   for (const auto& [key, patch] : map.publicMap().patches()) consider(*patch, false);
-  return best;
+  std::stable_sort(
+      matches.begin(), matches.end(),
+      [](const ReferenceMatch& a, const ReferenceMatch& b) { return a.overlap_m3 > b.overlap_m3; });
+  return matches;
+}
+
+std::optional<ReferenceMatch> findReferencePatch(const manifold::ManifoldMap& map,
+                                                 const manifold::Patch& candidate,
+                                                 const ReferenceSearchConfig& config) {
+  std::vector<ReferenceMatch> matches = findOverlappingPatches(map, candidate, config);
+  if (matches.empty()) return std::nullopt;
+  return matches.front();
 }
 
 }  // namespace hobos::align

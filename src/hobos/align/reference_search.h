@@ -10,6 +10,7 @@
 // travel or a turn of 270 degrees).
 
 #include <optional>
+#include <vector>
 
 #include "hobos/manifold/manifold_map.h"
 
@@ -31,9 +32,15 @@ struct ReferenceMatch {
   double overlap_fraction = 0.0;  // overlap over the smaller box's volume
 };
 
+// Every patch that overlaps `candidate` enough, the largest overlap first (stable: private
+// before public, then by key).
+[[nodiscard]] std::vector<ReferenceMatch> findOverlappingPatches(
+    const manifold::ManifoldMap& map, const manifold::Patch& candidate,
+    const ReferenceSearchConfig& config = {});
+
 // The best reference of `candidate` (a terminated patch of `map`, with its current pose), or
 // nothing when no patch overlaps it enough. Active patches are never references. Ties go to
-// the smaller key (deterministic).
+// own patches, then to the smaller key (deterministic).
 [[nodiscard]] std::optional<ReferenceMatch> findReferencePatch(
     const manifold::ManifoldMap& map, const manifold::Patch& candidate,
     const ReferenceSearchConfig& config = {});

@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "hobos/align/trajectory_correction.h"
 #include "hobos/core/error.h"
 #include "hobos/io/world_file.h"
 #include "hobos/sim/mesh_distance.h"
@@ -84,6 +85,7 @@ bool SimMissionConfig::isValid(std::string* error) const {
   if (!robot.isValid(&inner)) return fail("robot: " + inner);
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
   if (!map.isValid(&inner)) return fail("map: " + inner);
+  if (align_patches && !alignment.isValid(&inner)) return fail("alignment: " + inner);
   return true;
 }
 
@@ -153,6 +155,38 @@ TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
   return out;
 }
 
+AlignmentSummary summarizeAlignments(const std::vector<align::AlignmentRecord>& records) {
+  AlignmentSummary out;
+  std::vector<double> times;
+  for (const align::AlignmentRecord& r : records) {
+    ++out.patches;
+    switch (r.outcome) {
+      case align::AlignmentOutcome::kNoReference:
+        ++out.no_reference;
+        break;
+      case align::AlignmentOutcome::kIcpFailed:
+        ++out.icp_failed;
+        break;
+      case align::AlignmentOutcome::kRejected:
+        ++out.rejected;
+        break;
+      case align::AlignmentOutcome::kCorrected:
+        ++out.corrected;
+        break;
+      case align::AlignmentOutcome::kFused:
+        ++out.fused;
+        break;
+    }
+    times.push_back(r.compute_time_s);
+  }
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    out.median_time_s = times[times.size() / 2];
+    out.max_time_s = times.back();
+  }
+  return out;
+}
+
 SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& config,
                                const MissionProgress& progress) {
   std::string error;
@@ -179,6 +213,9 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   SimMissionResult result;
   result.world = world.name;
   std::vector<Robot> robots;
+  std::vector<std::unique_ptr<align::AlignWorker>> aligners;
+  std::vector<std::vector<PatchKey>> patch_of_pose(std::size_t(config.robots));
+  std::vector<PatchKey> current_patch(std::size_t(config.robots));
   for (int i = 0; i < config.robots; ++i) {
     const sim::RobotStart& s = world.robot_starts[std::size_t(i)];
     const sim::Pose2d start{s.position_world.x(), s.position_world.y(), s.yaw_rad};
@@ -195,6 +232,9 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     run.name = s.name.empty() ? "robot" + std::to_string(i) : s.name;
     run.map = std::make_unique<manifold::ManifoldMap>(RobotId(i), config.map);
     result.robots.push_back(std::move(run));
+    if (config.align_patches)
+      aligners.push_back(std::make_unique<align::AlignWorker>(config.alignment, config.align_mode));
+    current_patch[std::size_t(i)] = PatchKey{RobotId(i), 0};
   }
 
   std::vector<sim::DepthCamera> cameras;  // each robot's, with its own noise seed
@@ -232,8 +272,14 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
                 : robot.odometry.T_world_robot(z) *
                       Transform(Eigen::Translation3d(0, 0, robot.body.config().camera_height_m)) *
                       T_robot_camera;
-        run.map->privateMap().integrate(manifold::DepthFrame{
+        const manifold::FrameResult frame = run.map->privateMap().integrate(manifold::DepthFrame{
             depth, camera.intrinsics(), T_world_camera_estimated, clock.now_s()});
+        current_patch[i] = frame.patch;
+        if (!aligners.empty()) {
+          if (frame.terminated) aligners[i]->submit(frame.terminated->key);
+          for (align::AlignmentRecord& r : aligners[i]->poll(*run.map))
+            run.alignments.push_back(std::move(r));
+        }
         // What the camera saw of the world (every 6th pixel), in cells of the completeness
         // threshold.
         const PinholeIntrinsics& K = camera.intrinsics();
@@ -259,6 +305,7 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
       const double z = robot.body.config().floor_z_m;
       run.true_trajectory.push_back({clock.now_s(), robot.body.T_world_base()});
       run.estimated_trajectory.push_back({clock.now_s(), robot.odometry.T_world_robot(z)});
+      patch_of_pose[i].push_back(current_patch[i]);
       const auto command = robot.follower.command(robot.body.pose());
       if (!command || run.collided) {
         run.finished = !run.collided;
@@ -282,8 +329,23 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     for (SavedFrame& frame : frames) result.saved.push_back(std::move(frame));
 
   std::vector<Vec3d> all_seen;
-  for (RobotRun& run : result.robots) {
-    run.map->privateMap().terminateActive();
+  for (std::size_t i = 0; i < result.robots.size(); ++i) {
+    RobotRun& run = result.robots[i];
+    const std::optional<manifold::TerminatedPatch> last = run.map->privateMap().terminateActive();
+    if (!aligners.empty()) {
+      if (last) aligners[i]->submit(last->key);
+      for (align::AlignmentRecord& r : aligners[i]->drain(*run.map))
+        run.alignments.push_back(std::move(r));
+      align::PatchCorrections corrections;
+      for (const align::AlignmentRecord& r : run.alignments) corrections.record(r);
+      for (std::size_t k = 0; k < run.estimated_trajectory.size(); ++k) {
+        const StampedPose& pose = run.estimated_trajectory[k];
+        run.corrected_trajectory.push_back(
+            {pose.time_s,
+             corrections.of(patch_of_pose[i][k], aligners[i]->T_corr()) * pose.T_world_robot});
+      }
+      run.corrected = trajectoryError(run.true_trajectory, run.corrected_trajectory);
+    }
     run.mesh = run.map->mesh();
     run.trajectory = trajectoryError(run.true_trajectory, run.estimated_trajectory);
     run.accuracy =

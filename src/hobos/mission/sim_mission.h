@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hobos/align/align_worker.h"
 #include "hobos/core/mesh.h"
 #include "hobos/manifold/manifold_map.h"
 #include "hobos/mission/route_follower.h"
@@ -31,6 +32,10 @@ struct SimMissionConfig {
   sim::OdometryConfig odometry;
   RouteFollowerConfig follower;
   manifold::PrivateMapConfig map;  // paper: 5 cm voxels, d_max 0.5 m, 3 m / 90 degree patches
+  // Algorithm 1 on every terminated patch (paper 000, Section IV-C), beside mapping.
+  bool align_patches = false;
+  align::PatchAlignerConfig alignment;
+  align::AlignMode align_mode = align::AlignMode::kBackground;
   std::uint64_t seed = 1;
   double max_time_s = 3600.0;
   double completeness_threshold_m = 0.05;
@@ -58,6 +63,14 @@ struct TrajectoryError {
   double final_error_m = 0.0;  // at the end of the run
 };
 
+// Algorithm 1's work on one robot's patches.
+struct AlignmentSummary {
+  std::size_t patches = 0, corrected = 0, fused = 0, no_reference = 0, icp_failed = 0, rejected = 0;
+  double median_time_s = 0.0, max_time_s = 0.0;  // per patch: sampling, ICP and fusion
+};
+[[nodiscard]] AlignmentSummary summarizeAlignments(
+    const std::vector<align::AlignmentRecord>& records);
+
 struct SavedFrame {
   int robot = 0;
   int frame = 0;
@@ -69,11 +82,15 @@ struct RobotRun {
   std::string name;
   std::unique_ptr<manifold::ManifoldMap> map;
   std::vector<StampedPose> true_trajectory, estimated_trajectory;
+  // The estimate moved by the alignment of the patch of each pose (align_patches only).
+  std::vector<StampedPose> corrected_trajectory;
+  std::vector<align::AlignmentRecord> alignments;  // in the order of the patches
   std::vector<Vec3d> seen_surface_world;
   int depth_frames = 0;
   bool collided = false;
   bool finished = false;  // reached the end of its route
   TrajectoryError trajectory;
+  TrajectoryError corrected;  // of corrected_trajectory (align_patches only)
   MapAccuracy accuracy;
   TriangleMesh mesh;  // its map, world frame
 };

@@ -1,5 +1,6 @@
 #include "hobos/mission/sim_outputs.h"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "hobos/io/atomic_file.h"
@@ -18,6 +19,28 @@ nlohmann::json toJson(const MapAccuracy& a) {
           {"completeness", a.completeness}};
 }
 
+// One line per aligned patch: what Algorithm 1 did with it.
+void writeAlignmentsCsv(const std::filesystem::path& path,
+                        const std::vector<align::AlignmentRecord>& records) {
+  io::writeFileAtomically(path, [&](std::ostream& out) {
+    out << "robot,patch,reference_robot,reference_patch,outcome,icp_status,fitness,inlier_rmse_m,"
+           "correction_m,correction_deg,overlap_m3,time_s\n";
+    for (const align::AlignmentRecord& r : records) {
+      const double angle_deg =
+          Eigen::AngleAxisd(r.T_correction.linear()).angle() * 180.0 / 3.14159265358979323846;
+      char line[320];
+      std::snprintf(line, sizeof(line), "%u,%u,%s,%s,%s,%s,%.4f,%.5f,%.4f,%.3f,%.2f,%.4f\n",
+                    r.candidate.robot, r.candidate.patch,
+                    r.reference ? std::to_string(r.reference->key.robot).c_str() : "",
+                    r.reference ? std::to_string(r.reference->key.patch).c_str() : "",
+                    align::toString(r.outcome), r.reference ? align::toString(r.icp.status) : "",
+                    r.icp.fitness, r.icp.inlier_rmse_m, r.T_correction.translation().norm(),
+                    angle_deg, r.reference ? r.reference->overlap_m3 : 0.0, r.compute_time_s);
+      out << line;
+    }
+  });
+}
+
 }  // namespace
 
 void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
@@ -32,7 +55,26 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
+    nlohmann::json alignment = nullptr;
+    if (config.align_patches) {
+      io::writeTumTrajectory(robot_dir / "trajectory_corrected.tum",
+                             timedPoses(run.corrected_trajectory));
+      writeAlignmentsCsv(robot_dir / "alignments.csv", run.alignments);
+      const AlignmentSummary a = summarizeAlignments(run.alignments);
+      alignment = {
+          {"patches", a.patches},
+          {"corrected", a.corrected},
+          {"fused", a.fused},
+          {"no_reference", a.no_reference},
+          {"icp_failed", a.icp_failed},
+          {"rejected", a.rejected},
+          {"median_time_s", a.median_time_s},
+          {"max_time_s", a.max_time_s},
+          {"corrected_trajectory",
+           {{"rmse_m", run.corrected.rmse_m}, {"final_error_m", run.corrected.final_error_m}}}};
+    }
     robots.push_back({{"name", run.name},
+                      {"alignment", alignment},
                       {"depth_frames", run.depth_frames},
                       {"patches", run.map->privateMap().size()},
                       {"finished_route", run.finished},

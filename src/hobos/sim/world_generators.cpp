@@ -338,7 +338,12 @@ World generateStorage(std::uint64_t seed) {
   Random object_random(seed, 3);
   builder.sampleObjects(object_random, {Vec2d(0, 0), Vec2d(kLength, kWidth)}, 6);
   builder.setExploreBox(Vec3d(0, 0, 0), Vec3d(kLength, kWidth, kCeiling));
-  return builder.take();
+  World world = builder.take();
+  // Around the second rack, along the aisles on both of its sides: 59 m a lap (the paper's
+  // double loop in the hall, Section V-B, was 104 m).
+  world.routes.push_back(Route{
+      "loop", {Vec2d(26.0, 6.1), Vec2d(1.7, 6.1), Vec2d(1.7, 11.3), Vec2d(26.0, 11.3)}, true});
+  return world;
 }
 
 namespace {

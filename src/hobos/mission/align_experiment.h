@@ -1,0 +1,49 @@
+#pragma once
+// The map alignment experiment of paper 000 (Section V-B, Figs. 4 and 5): a robot drives a
+// closed route twice with drifting odometry; the same mission (same seed, so the same motion,
+// depth and odometry) is run without and with Algorithm 1, and the two are compared against
+// the world's ground truth: the end-point drift of the estimated trajectory against that of the
+// trajectory corrected by the patch alignments, and the accuracy of the two maps.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hobos/mission/sim_mission.h"
+
+namespace hobos::mission {
+
+struct AlignExperimentConfig {
+  SimMissionConfig mission;  // route, laps (2), odometry, map; align_patches is set per run
+  std::vector<std::uint64_t> seeds = {1, 2, 3};
+  // Where each seed's two missions are written (writeSimOutputs), if not empty:
+  // <out>/seed-<n>/odometry and <out>/seed-<n>/aligned.
+  std::filesystem::path out;
+};
+
+struct AlignRunSummary {
+  std::uint64_t seed = 0;
+  double length_m = 0.0;
+  TrajectoryError odometry, corrected;                    // of the first robot
+  MapAccuracy map_odometry, map_aligned;                  // merged maps
+  std::size_t patches_odometry = 0, patches_aligned = 0;  // left in the maps
+  AlignmentSummary alignment;
+  double wall_odometry_s = 0.0, wall_aligned_s = 0.0;  // simulation loops
+};
+
+using AlignExperimentProgress =
+    std::function<void(const AlignRunSummary& run, int done, int total)>;
+
+// Throws InputError for an invalid mission (see runSimMission).
+[[nodiscard]] std::vector<AlignRunSummary> runAlignExperiment(
+    const sim::World& world, const AlignExperimentConfig& config,
+    const AlignExperimentProgress& progress = {});
+
+// One row per seed and the medians, as a Markdown table.
+[[nodiscard]] std::string alignTableMarkdown(const std::vector<AlignRunSummary>& runs);
+// One line per seed, with a header.
+[[nodiscard]] std::string alignRunsCsv(const std::vector<AlignRunSummary>& runs);
+
+}  // namespace hobos::mission
