@@ -312,6 +312,7 @@ struct ExploreOptions {
   std::string planner = "lazy-prm-star";
   bool random_starts = false;
   bool true_poses = false;
+  bool align = false;
   double stop_coverage = 0.9;
   double max_time_s = 900.0;
   double beta = 0.25;
@@ -350,6 +351,9 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
       ->capture_default_str();
   cmd->add_flag("--random-starts", o.random_starts, "Random free starts instead of the world's");
   cmd->add_flag("--true-poses", o.true_poses, "Map with ground-truth poses instead of odometry");
+  cmd->add_flag("--align", o.align,
+                "Each robot aligns and fuses its terminated patches (Algorithm 1) before sending "
+                "them");
   cmd->add_option("--stop-coverage", o.stop_coverage, "Grid coverage that ends the mission")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
@@ -378,6 +382,8 @@ int runExplore(const ExploreOptions& o) {
   config.stop_coverage = o.stop_coverage;
   config.stop_on_truth = o.stop_on_truth;
   config.max_time_s = o.max_time_s;
+  config.agent.align_patches = o.align;
+  config.agent.align_apply_after_frames = 2;  // replays the same whatever the load
   config.agent.nbv.beta_per_m = o.beta;
   config.agent.nbv.strategy = o.strategy == "nbv" ? explore::ExploreStrategy::kNextBestView
                                                   : explore::ExploreStrategy::kNearestFrontier;
@@ -437,6 +443,8 @@ struct BenchAlignOptions {
   double drift_percent = 1.0;
   double yaw_walk_deg_per_sqrt_m = 0.5;
   std::string mode = "background";
+  int robots = 1;
+  bool own_frames = false;
   bool target_all = false;
   double capture_m = 0.5;
   fs::path out = "hobos-bench-align";
@@ -466,6 +474,12 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
                   "Odometry heading random walk, degrees per square root of metre")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
+  cmd->add_option("--robots", o.robots, "Robots driving the route")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  cmd->add_flag("--own-frames", o.own_frames,
+                "Robots start in their own frames, co-localize at the world's landmark and "
+                "then share their patches (the paper's Fig. 8)");
   cmd->add_flag("--target-all", o.target_all,
                 "ICP against every overlapping patch, not only the reference");
   cmd->add_option("--capture", o.capture_m, "ICP's first correspondence distance, metres")
@@ -484,6 +498,9 @@ int runBenchAlign(const BenchAlignOptions& o) {
                                : sim::generateWorld(o.world, o.world_seed);
   mission::AlignExperimentConfig config;
   config.mission.route = o.route;
+  config.mission.robots = o.robots;
+  config.mission.start_in_own_frames = o.own_frames;
+  config.mission.share_patches = o.own_frames || o.robots > 1;
   config.mission.laps = o.laps;
   config.mission.odometry.drift_percent = o.drift_percent;
   config.mission.odometry.yaw_walk_deg_per_sqrt_m = o.yaw_walk_deg_per_sqrt_m;
@@ -504,12 +521,13 @@ int runBenchAlign(const BenchAlignOptions& o) {
   std::vector<mission::AlignRunSummary> done;
   const auto runs = mission::runAlignExperiment(
       world, config, [&](const mission::AlignRunSummary& r, int n, int total) {
-        std::printf(
-            "[%d/%d] seed %llu: %.1f m, end drift %.3f m -> %.3f m, map error %.4f m -> %.4f m, "
-            "%.3f s per patch (median)\n",
-            n, total, static_cast<unsigned long long>(r.seed), r.length_m, r.odometry.final_error_m,
-            r.corrected.final_error_m, r.map_odometry.mean_error_m, r.map_aligned.mean_error_m,
-            r.alignment.median_time_s);
+        std::printf("[%d/%d] seed %llu:", n, total, static_cast<unsigned long long>(r.seed));
+        for (std::size_t i = 0; i < r.odometry.size(); ++i)
+          std::printf(" robot %zu %.1f m, end drift %.3f m -> %.3f m;", i, r.odometry[i].length_m,
+                      r.odometry[i].final_error_m, r.corrected[i].final_error_m);
+        std::printf(" map error %.4f m -> %.4f m, %.3f s per patch (median)\n",
+                    r.map_odometry.mean_error_m, r.map_aligned.mean_error_m,
+                    r.alignment.median_time_s);
         std::fflush(stdout);
         done.push_back(r);
         io::writeFileAtomically(o.out / "runs.csv",

@@ -8,6 +8,7 @@
 
 #include "align/align_scenes.h"
 #include "hobos/align/align_worker.h"
+#include "hobos/align/trajectory_correction.h"
 
 namespace hobos::align {
 namespace {
@@ -276,6 +277,47 @@ TEST(AlignWorkerTest, TheBackgroundWorkerKeepsThePatchesAlignedWhileMappingGoesO
   for (AlignmentRecord& r : background.drain(map)) done.push_back(std::move(r));
   ASSERT_EQ(done.size(), keys.size());
   for (std::size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i].candidate, keys[i]);
+}
+
+TEST(AlignWorkerTest, ChangingTheFrameMovesThePatchesAndConjugatesTCorr) {
+  const sim::AnalyticScene room = test::furnishedRoom();
+  std::vector<PatchKey> keys;
+  manifold::ManifoldMap map = drivenMap(room, &keys);
+  AlignWorker worker({}, AlignMode::kBackground);
+  for (const PatchKey& key : keys) worker.submit(key);
+  const Transform T_corr_old = [&] {
+    AlignWorker sync({}, AlignMode::kSynchronous);
+    std::vector<PatchKey> k2;
+    manifold::ManifoldMap copy = drivenMap(room, &k2);
+    for (const PatchKey& key : k2) sync.submit(key);
+    (void)sync.poll(copy);
+    return sync.T_corr();
+  }();
+  const Transform T_new_old = rigid(1.0, 0.0, Vec3d(5.0, -2.0, 0.0));
+  const std::vector<AlignmentRecord> done = worker.changeFrame(map, T_new_old);
+  EXPECT_EQ(done.size(), keys.size());  // the submitted ones finished first
+  EXPECT_TRUE(worker.T_corr().isApprox(T_new_old * T_corr_old * T_new_old.inverse(), 1e-9));
+  for (const AlignmentRecord& r : done) {
+    const manifold::Patch* patch = map.privateMap().find(r.candidate);
+    if (patch == nullptr) continue;  // fused
+    EXPECT_TRUE(patch->T_world_patch.isApprox(T_new_old * r.T_world_patch_after, 1e-9));
+  }
+}
+
+TEST(PatchCorrectionsTest, APoseMovesWithThePatchItWasMappedInto) {
+  AlignmentRecord record;
+  record.candidate = {1, 4};
+  record.T_world_patch_before = rigid(0.3, 0.0, Vec3d(1, 2, 0));
+  record.T_world_patch_after = rigid(0.32, 0.0, Vec3d(1.1, 1.9, 0));
+  PatchCorrections corrections;
+  corrections.record(record);
+  const Transform T_world_robot = rigid(0.5, 0.0, Vec3d(1.5, 2.5, 0.2));
+  const Transform fallback = rigid(0.0, 0.0, Vec3d(0, 0, 1));
+  // The robot keeps its pose relative to the patch.
+  const Transform corrected = corrections.of({1, 4}, fallback) * T_world_robot;
+  EXPECT_TRUE((record.T_world_patch_after.inverse() * corrected)
+                  .isApprox(record.T_world_patch_before.inverse() * T_world_robot, 1e-12));
+  EXPECT_TRUE(corrections.of({1, 5}, fallback).isApprox(fallback));
 }
 
 }  // namespace

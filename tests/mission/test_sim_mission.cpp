@@ -129,5 +129,82 @@ TEST(MapAccuracy, MatchesAKnownOffsetAndCoverage) {
   EXPECT_NEAR(a.completeness, 0.5, 1e-9);  // the next column is 5.4 cm from the nearest vertex
 }
 
+// The paper's double loop (Section V-B) in the small room: lap-2 patches are aligned to
+// lap-1 patches, and the end of the corrected trajectory is closer to the truth.
+TEST(SimMission, AligningTheSecondLapCorrectsTheDrift) {
+  const sim::World world = smallRoom();
+  SimMissionConfig config = exactConfig();
+  config.laps = 2;
+  config.odometry = sim::OdometryConfig{};
+  config.odometry.drift_percent = 0.0;  // heading drift, which grows from lap to lap
+  config.odometry.yaw_walk_deg_per_sqrt_m = 0.5;
+  config.seed = 2;
+  config.align_patches = true;
+  config.align_mode = align::AlignMode::kSynchronous;
+  const SimMissionResult result = runSimMission(world, config);
+  const RobotRun& run = result.robots[0];
+  const AlignmentSummary summary = summarizeAlignments(run.alignments);
+  EXPECT_EQ(summary.patches, run.map->privateMap().size() + summary.fused);
+  EXPECT_GT(summary.corrected + summary.fused, 2u);
+  // Over the second lap (where the map has references), the corrected poses are closer to
+  // the truth. (At the very end the odometry's scale error cancels on the closed loop, while
+  // the corrected pose keeps the error of the first lap's patch it was aligned to.)
+  ASSERT_EQ(run.corrected_trajectory.size(), run.estimated_trajectory.size());
+  const std::size_t half = run.true_trajectory.size() / 2;
+  const auto lap2 = [&](const std::vector<StampedPose>& poses) {
+    return trajectoryError(
+        std::vector<StampedPose>(run.true_trajectory.begin() + half, run.true_trajectory.end()),
+        std::vector<StampedPose>(poses.begin() + half, poses.end()));
+  };
+  const double odometry_rmse = lap2(run.estimated_trajectory).rmse_m;
+  const double corrected_rmse = lap2(run.corrected_trajectory).rmse_m;
+  EXPECT_GT(odometry_rmse, 0.05);
+  EXPECT_LT(corrected_rmse, 0.7 * odometry_rmse) << odometry_rmse;
+
+  // The same mission in the background gives the same alignments.
+  config.align_mode = align::AlignMode::kBackground;
+  const SimMissionResult background = runSimMission(world, config);
+  ASSERT_EQ(background.robots[0].alignments.size(), run.alignments.size());
+  for (std::size_t k = 0; k < run.alignments.size(); ++k)
+    EXPECT_EQ(background.robots[0].alignments[k].T_world_patch_after.matrix(),
+              run.alignments[k].T_world_patch_after.matrix());
+}
+
+// The paper's co-localization (Section V-A): two robots start in their own frames and join
+// the common frame when they see the marker; with exact sensing, their maps and trajectories
+// are then those of the world, and each holds the other's patches.
+TEST(SimMission, RobotsInTheirOwnFramesJoinTheCommonFrameAtTheLandmark) {
+  sim::World world = smallRoom();
+  Transform T_world_tag = Transform::Identity();
+  T_world_tag.translation() = Vec3d(7.9, 1.2, 0.45);  // ahead of the loop's east-bound leg
+  world.landmarks = {{"tag", T_world_tag}};
+  SimMissionConfig config = exactConfig();
+  config.robots = 2;
+  config.start_in_own_frames = true;
+  config.share_patches = true;
+  config.landmark_sensor.translation_sigma_m = config.landmark_sensor.translation_sigma_per_m = 0;
+  config.landmark_sensor.rotation_sigma_rad = config.landmark_sensor.rotation_sigma_per_m = 0;
+  const SimMissionResult result = runSimMission(world, config);
+  for (std::size_t r = 0; r < 2; ++r) {
+    const RobotRun& run = result.robots[r];
+    ASSERT_TRUE(run.colocalized_at_s.has_value()) << run.name;
+    EXPECT_GT(*run.colocalized_at_s, 0.0);
+    EXPECT_LT(run.trajectory.rmse_m, 1e-6) << run.name;  // re-expressed from the start
+    EXPECT_LT(run.accuracy.mean_error_m, 0.01) << run.name;
+    const RobotRun& other = result.robots[1 - r];
+    std::size_t shared = 0;
+    for (const auto& [key, patch] : other.map->privateMap().patches()) {
+      const manifold::Patch* copy = run.map->publicMap().find(key);
+      ASSERT_NE(copy, nullptr) << run.name << " lacks patch " << key.patch;
+      EXPECT_TRUE(copy->T_world_patch.isApprox(patch->T_world_patch, 1e-12));
+      ++shared;
+    }
+    EXPECT_GT(shared, 2u);
+  }
+  // Without a landmark the mission is refused.
+  world.landmarks.clear();
+  EXPECT_THROW((void)runSimMission(world, config), InputError);
+}
+
 }  // namespace
 }  // namespace hobos::mission

@@ -105,4 +105,12 @@ std::vector<AlignmentRecord> AlignWorker::drain(manifold::ManifoldMap& map) {
   return done;
 }
 
+std::vector<AlignmentRecord> AlignWorker::changeFrame(manifold::ManifoldMap& map,
+                                                      const Transform& T_new_old) {
+  std::vector<AlignmentRecord> done = drain(map);
+  map.privateMap().changeFrame(T_new_old);
+  aligner_.changeFrame(T_new_old);
+  return done;
+}
+
 }  // namespace hobos::align

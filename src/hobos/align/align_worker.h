@@ -42,6 +42,10 @@ class AlignWorker {
   [[nodiscard]] std::vector<AlignmentRecord> poll(manifold::ManifoldMap& map);
   // poll() until every submitted patch is done (waiting for the worker).
   [[nodiscard]] std::vector<AlignmentRecord> drain(manifold::ManifoldMap& map);
+  // Re-expresses the private map and T_corr in another frame (co-localization); finishes the
+  // submitted patches first (in the old frame) and returns them.
+  [[nodiscard]] std::vector<AlignmentRecord> changeFrame(manifold::ManifoldMap& map,
+                                                         const Transform& T_new_old);
   // Submitted patches not yet done (queued or in flight).
   [[nodiscard]] std::size_t pending() const { return queue_.size() + (in_flight_ ? 1 : 0); }
 

@@ -218,6 +218,10 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
   return record;
 }
 
+void PatchAligner::changeFrame(const Transform& T_new_old) {
+  T_corr_ = rigidified(T_new_old * T_corr_ * T_new_old.inverse());
+}
+
 AlignmentRecord PatchAligner::align(manifold::ManifoldMap& map, const PatchKey& candidate) {
   return apply(map, compute(prepare(map, candidate)));
 }

@@ -126,6 +126,10 @@ class PatchAligner {
   // still corrected).
   AlignmentRecord apply(manifold::ManifoldMap& map, AlignmentResult result);
 
+  // The map was re-expressed by T_new_old (co-localization): T_corr, a correction in the old
+  // frame, becomes T_new_old T_corr T_new_old^-1.
+  void changeFrame(const Transform& T_new_old);
+
   // prepare, compute and apply at once.
   AlignmentRecord align(manifold::ManifoldMap& map, const PatchKey& candidate);
 

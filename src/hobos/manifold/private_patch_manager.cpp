@@ -73,4 +73,8 @@ FrameResult PrivatePatchManager::integrate(const DepthFrame& frame) {
   return result;
 }
 
+void PrivatePatchManager::changeFrame(const Transform& T_new_old) {
+  for (auto& [key, patch] : patches_) patch->T_world_patch = T_new_old * patch->T_world_patch;
+}
+
 }  // namespace hobos::manifold

@@ -59,6 +59,12 @@ class PrivatePatchManager : public PatchManager {
   std::optional<TerminatedPatch> terminateActive();
   [[nodiscard]] const Patch* activePatch() const;
 
+  // Re-expresses the whole private map in another frame (co-localization, paper 000 Section
+  // V-A: robots that mapped in their own frames "reconfigure [themselves] in a global frame"):
+  // every patch, the active one too, gets T_new_patch = T_new_old T_old_patch. The frames
+  // given to integrate() must then be in the new frame as well.
+  void changeFrame(const Transform& T_new_old);
+
   // Continues numbering after loading a map.
   void restoreNextPatchId(PatchId next) { next_patch_ = next; }
   [[nodiscard]] PatchId nextPatchId() const { return next_patch_; }

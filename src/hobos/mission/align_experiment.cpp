@@ -35,16 +35,21 @@ std::vector<AlignRunSummary> runAlignExperiment(const sim::World& world,
     for (const bool align : {false, true}) {
       mission.align_patches = align;
       const SimMissionResult result = runSimMission(world, mission);
-      const RobotRun& run = result.robots.front();
       if (align) {
-        row.corrected = run.corrected;
+        std::vector<align::AlignmentRecord> records;
+        for (const RobotRun& run : result.robots) {
+          row.corrected.push_back(run.corrected);
+          records.insert(records.end(), run.alignments.begin(), run.alignments.end());
+        }
+        row.alignment = summarizeAlignments(records);
         row.map_aligned = result.merged_accuracy;
         row.patches_aligned = patchesIn(result);
-        row.alignment = summarizeAlignments(run.alignments);
         row.wall_aligned_s = result.wall_time_s;
       } else {
-        row.length_m = run.trajectory.length_m;
-        row.odometry = run.trajectory;
+        for (const RobotRun& run : result.robots) {
+          row.odometry.push_back(run.trajectory);
+          row.colocalized_at_s.push_back(run.colocalized_at_s.value_or(-1.0));
+        }
         row.map_odometry = result.merged_accuracy;
         row.patches_odometry = patchesIn(result);
         row.wall_odometry_s = result.wall_time_s;
@@ -60,26 +65,47 @@ std::vector<AlignRunSummary> runAlignExperiment(const sim::World& world,
   return runs;
 }
 
+namespace {
+
+// "a / b / ..." of one value per robot.
+template <typename Value>
+std::string perRobot(const std::vector<TrajectoryError>& errors, Value value, const char* format) {
+  std::string out;
+  char text[32];
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    std::snprintf(text, sizeof(text), format, value(errors[i]));
+    out += (i ? " / " : "") + std::string(text);
+  }
+  return out;
+}
+
+double finalError(const TrajectoryError& e) { return e.final_error_m; }
+double length(const TrajectoryError& e) { return e.length_m; }
+
+}  // namespace
+
 std::string alignTableMarkdown(const std::vector<AlignRunSummary>& runs) {
   std::string out =
       "| seed | length (m) | end drift odometry (m) | end drift corrected (m) | map mean error "
       "odometry (m) | map mean error aligned (m) | patches aligned / corrected / fused / no "
       "reference / ICP failed / rejected | time per patch median / max (s) |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  char line[512];
+  char line[768];
   std::vector<double> drift_before, drift_after, error_before, error_after, times;
   for (const AlignRunSummary& r : runs) {
     const AlignmentSummary& a = r.alignment;
     std::snprintf(line, sizeof(line),
-                  "| %llu | %.1f | %.3f | %.3f | %.4f | %.4f | %zu / %zu / %zu / %zu / %zu / %zu | "
+                  "| %llu | %s | %s | %s | %.4f | %.4f | %zu / %zu / %zu / %zu / %zu / %zu | "
                   "%.3f / %.3f |\n",
-                  static_cast<unsigned long long>(r.seed), r.length_m, r.odometry.final_error_m,
-                  r.corrected.final_error_m, r.map_odometry.mean_error_m,
+                  static_cast<unsigned long long>(r.seed),
+                  perRobot(r.odometry, length, "%.1f").c_str(),
+                  perRobot(r.odometry, finalError, "%.3f").c_str(),
+                  perRobot(r.corrected, finalError, "%.3f").c_str(), r.map_odometry.mean_error_m,
                   r.map_aligned.mean_error_m, a.patches, a.corrected, a.fused, a.no_reference,
                   a.icp_failed, a.rejected, a.median_time_s, a.max_time_s);
     out += line;
-    drift_before.push_back(r.odometry.final_error_m);
-    drift_after.push_back(r.corrected.final_error_m);
+    for (const TrajectoryError& e : r.odometry) drift_before.push_back(e.final_error_m);
+    for (const TrajectoryError& e : r.corrected) drift_after.push_back(e.final_error_m);
     error_before.push_back(r.map_odometry.mean_error_m);
     error_after.push_back(r.map_aligned.mean_error_m);
     times.push_back(a.median_time_s);
@@ -93,24 +119,27 @@ std::string alignTableMarkdown(const std::vector<AlignRunSummary>& runs) {
 
 std::string alignRunsCsv(const std::vector<AlignRunSummary>& runs) {
   std::string out =
-      "seed,length_m,drift_odometry_m,drift_corrected_m,rmse_odometry_m,rmse_corrected_m,"
-      "map_error_odometry_m,map_error_aligned_m,completeness_odometry,completeness_aligned,"
-      "patches_odometry,patches_aligned,aligned,corrected,fused,no_reference,icp_failed,rejected,"
-      "time_median_s,time_max_s,wall_odometry_s,wall_aligned_s\n";
-  char line[512];
+      "seed,robot,length_m,colocalized_at_s,drift_odometry_m,drift_corrected_m,rmse_odometry_m,"
+      "rmse_corrected_m,map_error_odometry_m,map_error_aligned_m,completeness_odometry,"
+      "completeness_aligned,patches_odometry,patches_aligned,aligned,corrected,fused,"
+      "no_reference,icp_failed,rejected,time_median_s,time_max_s,wall_odometry_s,"
+      "wall_aligned_s\n";
+  char line[768];
   for (const AlignRunSummary& r : runs) {
     const AlignmentSummary& a = r.alignment;
-    std::snprintf(
-        line, sizeof(line),
-        "%llu,%.2f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,"
-        "%.4f,%.4f,%.1f,%.1f\n",
-        static_cast<unsigned long long>(r.seed), r.length_m, r.odometry.final_error_m,
-        r.corrected.final_error_m, r.odometry.rmse_m, r.corrected.rmse_m,
-        r.map_odometry.mean_error_m, r.map_aligned.mean_error_m, r.map_odometry.completeness,
-        r.map_aligned.completeness, r.patches_odometry, r.patches_aligned, a.patches, a.corrected,
-        a.fused, a.no_reference, a.icp_failed, a.rejected, a.median_time_s, a.max_time_s,
-        r.wall_odometry_s, r.wall_aligned_s);
-    out += line;
+    for (std::size_t i = 0; i < r.odometry.size() && i < r.corrected.size(); ++i) {
+      std::snprintf(
+          line, sizeof(line),
+          "%llu,%zu,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%zu,%zu,%zu,%zu,"
+          "%zu,%zu,%zu,%zu,%.4f,%.4f,%.1f,%.1f\n",
+          static_cast<unsigned long long>(r.seed), i, r.odometry[i].length_m, r.colocalized_at_s[i],
+          r.odometry[i].final_error_m, r.corrected[i].final_error_m, r.odometry[i].rmse_m,
+          r.corrected[i].rmse_m, r.map_odometry.mean_error_m, r.map_aligned.mean_error_m,
+          r.map_odometry.completeness, r.map_aligned.completeness, r.patches_odometry,
+          r.patches_aligned, a.patches, a.corrected, a.fused, a.no_reference, a.icp_failed,
+          a.rejected, a.median_time_s, a.max_time_s, r.wall_odometry_s, r.wall_aligned_s);
+      out += line;
+    }
   }
   return out;
 }

@@ -1,9 +1,10 @@
 #pragma once
-// The map alignment experiment of paper 000 (Section V-B, Figs. 4 and 5): a robot drives a
-// closed route twice with drifting odometry; the same mission (same seed, so the same motion,
-// depth and odometry) is run without and with Algorithm 1, and the two are compared against
-// the world's ground truth: the end-point drift of the estimated trajectory against that of the
-// trajectory corrected by the patch alignments, and the accuracy of the two maps.
+// The map alignment experiments of paper 000 (Section V-B): the same mission (same seed, so
+// the same motion, depth and odometry) is run without and with Algorithm 1, and the two are
+// compared against the world's ground truth: the end-point drift of each robot's estimated
+// trajectory against that of its trajectory corrected by the patch alignments, and the
+// accuracy of the merged maps. Figs. 4 and 5: one robot drives a closed route twice. Fig. 8:
+// two robots in their own frames, co-localized by a landmark on the way, sharing patches.
 
 #include <cstdint>
 #include <filesystem>
@@ -25,12 +26,13 @@ struct AlignExperimentConfig {
 
 struct AlignRunSummary {
   std::uint64_t seed = 0;
-  double length_m = 0.0;
-  TrajectoryError odometry, corrected;                    // of the first robot
+  // Per robot: the estimated trajectory's errors, and those of the corrected one.
+  std::vector<TrajectoryError> odometry, corrected;
+  std::vector<double> colocalized_at_s;                   // with start_in_own_frames (-1: never)
   MapAccuracy map_odometry, map_aligned;                  // merged maps
   std::size_t patches_odometry = 0, patches_aligned = 0;  // left in the maps
-  AlignmentSummary alignment;
-  double wall_odometry_s = 0.0, wall_aligned_s = 0.0;  // simulation loops
+  AlignmentSummary alignment;                             // over all robots
+  double wall_odometry_s = 0.0, wall_aligned_s = 0.0;     // simulation loops
 };
 
 using AlignExperimentProgress =

@@ -265,6 +265,10 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     for (const agent::NbvRecord& r : a.nbvLog())
       (r.result.found ? run.views_planned : run.views_failed)++;
     run.mesh = a.map().mesh();
+    run.alignments = a.alignments();
+    if (a.config().align_patches)
+      for (const auto& [time_s, T_world_robot] : a.correctedTrajectory())
+        run.corrected_trajectory.push_back({time_s, T_world_robot});
   }
   for (std::size_t i = 0; i < robots.size(); ++i) {
     // The merged map: every robot's own patches once, in its colour.

@@ -55,6 +55,10 @@ struct ExplorerRun {
   sim::Pose2d start;
   double distance_m = 0.0;  // true path length driven
   std::vector<StampedPose> true_trajectory, estimated_trajectory;
+  // With the agent's align_patches: Algorithm 1's records, and the pose of each depth frame
+  // corrected by them (paper 000, Fig. 4).
+  std::vector<align::AlignmentRecord> alignments;
+  std::vector<StampedPose> corrected_trajectory;
   std::vector<double> nbv_times_s;  // wall time of each next-best-view computation
   int views_planned = 0, views_failed = 0;
   bool collided = false;

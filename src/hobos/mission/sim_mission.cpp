@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "hobos/align/trajectory_correction.h"
 #include "hobos/core/error.h"
 #include "hobos/io/world_file.h"
+#include "hobos/manifold/patch_update.h"
 #include "hobos/sim/mesh_distance.h"
 #include "hobos/sim/ray_caster.h"
 #include "hobos/sim/sim_clock.h"
@@ -86,6 +90,7 @@ bool SimMissionConfig::isValid(std::string* error) const {
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
   if (!map.isValid(&inner)) return fail("map: " + inner);
   if (align_patches && !alignment.isValid(&inner)) return fail("alignment: " + inner);
+  if (!landmark_sensor.isValid(&inner)) return fail(inner);
   return true;
 }
 
@@ -193,6 +198,9 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   if (!config.isValid(&error)) throw InputError("invalid mission: " + error);
   const auto route_it = std::find_if(world.routes.begin(), world.routes.end(),
                                      [&](const sim::Route& r) { return r.name == config.route; });
+  if (config.start_in_own_frames && world.landmarks.empty())
+    throw InputError("world '" + world.name +
+                     "' has no landmark: robots in their own frames could never co-localize");
   if (route_it == world.routes.end())
     throw InputError("world '" + world.name + "' has no route '" + config.route +
                      "'; give waypoints in a world file");
@@ -216,14 +224,23 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   std::vector<std::unique_ptr<align::AlignWorker>> aligners;
   std::vector<std::vector<PatchKey>> patch_of_pose(std::size_t(config.robots));
   std::vector<PatchKey> current_patch(std::size_t(config.robots));
+  // Patches whose alignment is done (or all terminated ones, without alignment): those that
+  // may be sent.
+  std::vector<std::set<PatchKey>> settled(std::size_t(config.robots));
+  auto settle = [&](std::size_t i, align::AlignmentRecord record) {
+    settled[i].insert(record.candidate);
+    result.robots[i].alignments.push_back(std::move(record));
+  };
   for (int i = 0; i < config.robots; ++i) {
     const sim::RobotStart& s = world.robot_starts[std::size_t(i)];
     const sim::Pose2d start{s.position_world.x(), s.position_world.y(), s.yaw_rad};
     sim::DiffDriveConfig body = config.robot;
     body.floor_z_m = s.position_world.z();
-    robots.push_back(Robot{sim::DiffDriveRobot(body, start),
-                           sim::DriftingOdometry(config.odometry, config.seed * 1000 + i, start),
-                           RouteFollower(*route_it, config.laps, start, config.follower)});
+    robots.push_back(
+        Robot{sim::DiffDriveRobot(body, start),
+              sim::DriftingOdometry(config.odometry, config.seed * 1000 + i,
+                                    config.start_in_own_frames ? sim::Pose2d{} : start),
+              RouteFollower(*route_it, config.laps, start, config.follower)});
     if (const std::string problem =
             io::robotStartProblem(caster, seen_world, s, config.robot.footprint_radius_m);
         !problem.empty())
@@ -235,6 +252,7 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     if (config.align_patches)
       aligners.push_back(std::make_unique<align::AlignWorker>(config.alignment, config.align_mode));
     current_patch[std::size_t(i)] = PatchKey{RobotId(i), 0};
+    if (!config.start_in_own_frames) result.robots.back().colocalized_at_s = 0.0;
   }
 
   std::vector<sim::DepthCamera> cameras;  // each robot's, with its own noise seed
@@ -253,6 +271,63 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   double total_length = 0.0, travelled_m = 0.0;
   for (const Robot& r : robots) total_length += r.follower.lengthM();
 
+  // Joins robot i to the common frame when its camera sees a landmark: the measured camera
+  // pose in the common frame against its estimate in the robot's own frame gives
+  // T_common_own, by which the map and the trajectory so far are re-expressed.
+  auto colocalize = [&](std::size_t i, const Transform& T_world_camera_true,
+                        const Transform& T_own_camera) {
+    RobotRun& run = result.robots[i];
+    for (std::size_t k = 0; k < world.landmarks.size(); ++k) {
+      const std::optional<Transform> T_camera_landmark = sim::observeLandmark(
+          caster, T_world_camera_true, world.landmarks[k], config.landmark_sensor,
+          config.seed * 131 + i, std::uint64_t(run.depth_frames) * 64 + k);
+      if (!T_camera_landmark) continue;
+      const Transform T_world_own = world.landmarks[k].T_world_landmark *
+                                    T_camera_landmark->inverse() * T_own_camera.inverse();
+      if (aligners.empty()) {
+        run.map->privateMap().changeFrame(T_world_own);
+      } else {
+        for (align::AlignmentRecord& r : aligners[i]->changeFrame(*run.map, T_world_own))
+          settle(i, std::move(r));
+      }
+      for (StampedPose& pose : run.estimated_trajectory)
+        pose.T_world_robot = T_world_own * pose.T_world_robot;
+      for (align::AlignmentRecord& r : run.alignments) {  // their poses too
+        r.T_world_patch_before = T_world_own * r.T_world_patch_before;
+        r.T_world_patch_after = T_world_own * r.T_world_patch_after;
+      }
+      run.T_world_odometry = T_world_own;
+      run.colocalized_at_s = clock.now_s();
+      return;
+    }
+  };
+  // What robot i sent robot j of each patch: its generation and pose then.
+  std::map<std::tuple<std::size_t, std::size_t, PatchKey>, std::pair<std::uint64_t, Transform>>
+      sent;
+  auto sharePatches = [&] {
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (!result.robots[i].colocalized_at_s) continue;
+      for (std::size_t j = 0; j < robots.size(); ++j) {
+        if (j == i || !result.robots[j].colocalized_at_s) continue;
+        for (const PatchKey& key : settled[i]) {
+          const manifold::Patch* patch = result.robots[i].map->privateMap().find(key);
+          auto it = sent.find({i, j, key});
+          if (patch == nullptr) {  // fused into another since it was sent
+            if (it != sent.end()) result.robots[j].map->publicMap().erase(key);
+            continue;
+          }
+          const std::uint64_t since = it == sent.end() ? 0 : it->second.first;
+          if (it != sent.end() && since == patch->tsdf.generation() &&
+              it->second.second.matrix() == patch->T_world_patch.matrix())
+            continue;
+          result.robots[j].map->publicMap().apply(manifold::decodePatchUpdate(
+              manifold::encodePatchUpdate(manifold::makePatchUpdate(*patch, since))));
+          sent[{i, j, key}] = {patch->tsdf.generation(), patch->T_world_patch};
+        }
+      }
+    }
+  };
+
   while (clock.now_s() < config.max_time_s) {
     bool all_done = true;
     // Sensing and mapping: each robot on its own, in parallel.
@@ -266,19 +341,23 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
             robot.body.T_world_mount(robot.body.config().camera_height_m) * T_robot_camera;
         const DepthImage depth =
             camera.render(caster, T_world_camera, std::uint64_t(run.depth_frames));
+        const Transform T_mount_camera =
+            Transform(Eigen::Translation3d(0, 0, robot.body.config().camera_height_m)) *
+            T_robot_camera;
+        if (!run.colocalized_at_s)
+          colocalize(i, T_world_camera, robot.odometry.T_world_robot(z) * T_mount_camera);
         const Transform T_world_camera_estimated =
             config.map_with_true_poses
                 ? T_world_camera
-                : robot.odometry.T_world_robot(z) *
-                      Transform(Eigen::Translation3d(0, 0, robot.body.config().camera_height_m)) *
-                      T_robot_camera;
+                : run.T_world_odometry * robot.odometry.T_world_robot(z) * T_mount_camera;
         const manifold::FrameResult frame = run.map->privateMap().integrate(manifold::DepthFrame{
             depth, camera.intrinsics(), T_world_camera_estimated, clock.now_s()});
         current_patch[i] = frame.patch;
         if (!aligners.empty()) {
           if (frame.terminated) aligners[i]->submit(frame.terminated->key);
-          for (align::AlignmentRecord& r : aligners[i]->poll(*run.map))
-            run.alignments.push_back(std::move(r));
+          for (align::AlignmentRecord& r : aligners[i]->poll(*run.map)) settle(i, std::move(r));
+        } else if (frame.terminated) {
+          settled[i].insert(frame.terminated->key);
         }
         // What the camera saw of the world (every 6th pixel), in cells of the completeness
         // threshold.
@@ -298,13 +377,15 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
                               color_camera.render(caster, T_world_camera, std::uint64_t(i))});
         ++run.depth_frames;
       });
+    if (config.share_patches) sharePatches();
     // Motion, in robot order.
     for (std::size_t i = 0; i < robots.size(); ++i) {
       Robot& robot = robots[i];
       RobotRun& run = result.robots[i];
       const double z = robot.body.config().floor_z_m;
       run.true_trajectory.push_back({clock.now_s(), robot.body.T_world_base()});
-      run.estimated_trajectory.push_back({clock.now_s(), robot.odometry.T_world_robot(z)});
+      run.estimated_trajectory.push_back(
+          {clock.now_s(), run.T_world_odometry * robot.odometry.T_world_robot(z)});
       patch_of_pose[i].push_back(current_patch[i]);
       const auto command = robot.follower.command(robot.body.pose());
       if (!command || run.collided) {
@@ -329,13 +410,21 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
     for (SavedFrame& frame : frames) result.saved.push_back(std::move(frame));
 
   std::vector<Vec3d> all_seen;
+  // The last patches: ended, aligned and sent, so that nothing mapped is lost.
   for (std::size_t i = 0; i < result.robots.size(); ++i) {
     RobotRun& run = result.robots[i];
     const std::optional<manifold::TerminatedPatch> last = run.map->privateMap().terminateActive();
+    if (aligners.empty()) {
+      if (last) settled[i].insert(last->key);
+      continue;
+    }
+    if (last) aligners[i]->submit(last->key);
+    for (align::AlignmentRecord& r : aligners[i]->drain(*run.map)) settle(i, std::move(r));
+  }
+  if (config.share_patches) sharePatches();
+  for (std::size_t i = 0; i < result.robots.size(); ++i) {
+    RobotRun& run = result.robots[i];
     if (!aligners.empty()) {
-      if (last) aligners[i]->submit(last->key);
-      for (align::AlignmentRecord& r : aligners[i]->drain(*run.map))
-        run.alignments.push_back(std::move(r));
       align::PatchCorrections corrections;
       for (const align::AlignmentRecord& r : run.alignments) corrections.record(r);
       for (std::size_t k = 0; k < run.estimated_trajectory.size(); ++k) {
@@ -346,7 +435,9 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
       }
       run.corrected = trajectoryError(run.true_trajectory, run.corrected_trajectory);
     }
-    run.mesh = run.map->mesh();
+    run.mesh = {};  // its own patches (the public ones are the others')
+    for (const auto& [key, patch] : run.map->privateMap().patches())
+      manifold::appendMesh(run.mesh, manifold::worldMesh(*patch));
     run.trajectory = trajectoryError(run.true_trajectory, run.estimated_trajectory);
     run.accuracy =
         mapAccuracy(run.mesh, seen_world, run.seen_surface_world, config.completeness_threshold_m);

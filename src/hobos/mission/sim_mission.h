@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "hobos/sim/color_camera.h"
 #include "hobos/sim/depth_camera.h"
 #include "hobos/sim/diff_drive.h"
+#include "hobos/sim/landmark_sensor.h"
 #include "hobos/sim/odometry.h"
 #include "hobos/sim/world.h"
 
@@ -36,6 +38,15 @@ struct SimMissionConfig {
   bool align_patches = false;
   align::PatchAlignerConfig alignment;
   align::AlignMode align_mode = align::AlignMode::kBackground;
+  // Co-localization (paper 000, Sections V-A and V-B): each robot starts in its own frame
+  // (its odometry from the identity) and joins the common frame when its camera first sees
+  // one of the world's landmarks, whose poses are known in it; it then re-expresses its map.
+  bool start_in_own_frames = false;
+  sim::LandmarkSensorConfig landmark_sensor;
+  // Robots in the common frame send each other their terminated patches (once aligned, when
+  // aligning) over an ideal radio; the receivers keep them in their public maps, where
+  // Algorithm 1 finds them as references.
+  bool share_patches = false;
   std::uint64_t seed = 1;
   double max_time_s = 3600.0;
   double completeness_threshold_m = 0.05;
@@ -87,6 +98,8 @@ struct RobotRun {
   std::vector<align::AlignmentRecord> alignments;  // in the order of the patches
   std::vector<Vec3d> seen_surface_world;
   int depth_frames = 0;
+  std::optional<double> colocalized_at_s;  // start_in_own_frames: when it joined the frame
+  Transform T_world_odometry = Transform::Identity();  // its frame as it estimated it
   bool collided = false;
   bool finished = false;  // reached the end of its route
   TrajectoryError trajectory;

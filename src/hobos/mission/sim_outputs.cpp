@@ -19,7 +19,8 @@ nlohmann::json toJson(const MapAccuracy& a) {
           {"completeness", a.completeness}};
 }
 
-// One line per aligned patch: what Algorithm 1 did with it.
+}  // namespace
+
 void writeAlignmentsCsv(const std::filesystem::path& path,
                         const std::vector<align::AlignmentRecord>& records) {
   io::writeFileAtomically(path, [&](std::ostream& out) {
@@ -40,8 +41,6 @@ void writeAlignmentsCsv(const std::filesystem::path& path,
     }
   });
 }
-
-}  // namespace
 
 void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
                      const SimMissionConfig& config) {

@@ -8,6 +8,10 @@
 
 namespace hobos::mission {
 
+// One line per patch: what Algorithm 1 did with it (alignments.csv).
+void writeAlignmentsCsv(const std::filesystem::path& path,
+                        const std::vector<align::AlignmentRecord>& records);
+
 void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
                      const SimMissionConfig& config);
 

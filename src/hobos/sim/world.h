@@ -36,6 +36,12 @@ struct Route {
   bool closed = true;
 };
 
+// A co-localization marker with a known pose in the common frame (landmark_sensor.h).
+struct Landmark {
+  std::string name;
+  Transform T_world_landmark = Transform::Identity();
+};
+
 struct World {
   std::string name;
   WorldMesh mesh;
@@ -43,6 +49,7 @@ struct World {
   std::vector<RobotStart> robot_starts;
   std::vector<ObjectToFind> objects;
   std::vector<Route> routes;  // named routes the world offers (e.g. "loop")
+  std::vector<Landmark> landmarks;
 };
 
 // The world's mesh with the objects to find added as boxes (each its own surface, so each

@@ -343,6 +343,11 @@ World generateStorage(std::uint64_t seed) {
   // double loop in the hall, Section V-B, was 104 m).
   world.routes.push_back(Route{
       "loop", {Vec2d(26.0, 6.1), Vec2d(1.7, 6.1), Vec2d(1.7, 11.3), Vec2d(26.0, 11.3)}, true});
+  // A co-localization marker at the far end of the loop's first aisle, at camera height
+  // (the paper's AprilTag cube, seen around the middle of the robots' loops).
+  Transform T_world_tag = Transform::Identity();
+  T_world_tag.translation() = Vec3d(0.75, 6.1, 0.45);
+  world.landmarks.push_back(Landmark{"tag_cube", T_world_tag});
   return world;
 }
 
