@@ -35,6 +35,9 @@ find_package(nanoflann REQUIRED)  # k-d trees for ICP (align layer, private)
 list(GET OMPL_LIBRARIES 0 HOBOS_OMPL_LIBRARY)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# HOBOSnet (net layer): protobuf messages in frames authenticated with libsodium.
+find_package(Protobuf REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 # Warnings for our own targets only.
 function(hobos_warnings target)

@@ -2,11 +2,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per layer folder, from every .cpp in it.
-foreach(layer core tsdf manifold align query plan explore agent io sim mission)
+foreach(layer core tsdf manifold align query plan explore agent io sim mission net)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
-    target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
+    if(layer STREQUAL "net")  # net is usable without mapping: its tests link only it
+      target_link_libraries(test_${layer} PRIVATE hobos::net GTest::gtest_main)
+    else()
+      target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
+    endif()
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     hobos_warnings(test_${layer})
     # Named <layer>.<Suite>.<Test>, so that `ctest -R <layer>` runs one layer's tests.

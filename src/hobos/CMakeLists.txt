@@ -19,6 +19,15 @@ if(TARGET hobos_plan AND NOT "${OMPL_INCLUDE_DIRS}" STREQUAL "")
 endif()
 hobos_add_layer(explore DEPS hobos::plan PRIVATE PkgConfig::ZSTD)
 hobos_add_layer(agent DEPS hobos::explore hobos::align)
+# HOBOSnet: uses only core; protobuf and libsodium stay private to its codec.
+hobos_add_layer(net DEPS hobos::core PRIVATE protobuf::libprotobuf PkgConfig::SODIUM)
+# protoc names the schema net/hobosnet.proto (relative to this folder): generating under
+# generated/hobos lets the codec include "hobos/net/hobosnet.pb.h" like every other header.
+protobuf_generate(TARGET hobos_net LANGUAGE cpp
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/hobos
+                  PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/net/hobosnet.proto)
+target_include_directories(hobos_net PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
+                                             ${CMAKE_CURRENT_BINARY_DIR}/generated/hobos)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)
