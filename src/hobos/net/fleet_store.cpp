@@ -1,0 +1,41 @@
+#include "hobos/net/fleet_store.h"
+
+namespace hobos::net {
+
+bool FleetStore::add(FleetItem item) {
+  if (index_.contains(item.key)) return false;
+  index_.emplace(item.key, items_.size());
+  items_.push_back(std::move(item));
+  return true;
+}
+
+FleetSummary FleetStore::summary() const {
+  FleetSummary summary;
+  summary.held.reserve(index_.size());
+  for (const auto& [key, at] : index_) summary.held.push_back(key);
+  return summary;
+}
+
+void FleetStore::applySummary(RobotId peer, const FleetSummary& summary) {
+  PeerKnowledge& knowledge = peers_[peer];
+  knowledge.held.insert(summary.held.begin(), summary.held.end());  // knowledge only grows
+  knowledge.summary_received = true;
+}
+
+bool FleetStore::summaryReceived(RobotId peer) const {
+  const auto it = peers_.find(peer);
+  return it != peers_.end() && it->second.summary_received;
+}
+
+const FleetItem* FleetStore::nextFor(RobotId peer) {
+  PeerKnowledge& knowledge = peers_[peer];
+  if (!knowledge.summary_received) return nullptr;
+  for (; knowledge.cursor < items_.size(); ++knowledge.cursor) {
+    const FleetItem& item = items_[knowledge.cursor];
+    if (item.key.origin != peer && mayTravel(item) && !knowledge.held.contains(item.key))
+      return &item;
+  }
+  return nullptr;
+}
+
+}  // namespace hobos::net

@@ -1,0 +1,387 @@
+#include "hobos/net/hobosnet_node.h"
+
+#include <algorithm>
+#include <cassert>
+#include <limits>
+#include <string>
+
+#include "hobos/core/error.h"
+#include "hobos/net/frame_codec.h"
+
+namespace hobos::net {
+namespace {
+
+// The directed messages whose source waits for a reply, and resends without one.
+bool expectsReply(const DirectedBody& body) {
+  return std::holds_alternative<GeneralInfo>(body) || std::holds_alternative<AppPayload>(body) ||
+         std::holds_alternative<ObjectsQuery>(body);
+}
+
+// Receipts answer general info and application payloads.
+bool wantsReceipt(const DirectedBody& body) {
+  return std::holds_alternative<GeneralInfo>(body) || std::holds_alternative<AppPayload>(body);
+}
+
+NetConfig validated(const NetConfig& config) {
+  std::string error;
+  if (!config.isValid(&error)) throw InputError(error);
+  return config;
+}
+
+}  // namespace
+
+HobosNetNode::HobosNetNode(const NetConfig& config, RobotId self, NetAddress self_address,
+                           FleetAuthKey key)
+    : config_(validated(config)),
+      self_(self),
+      self_address_(std::move(self_address)),
+      key_(key),
+      peers_(config.connected_ttl_s),
+      fleet_(config.fleet_max_hops) {}
+
+// ---------------------------------------------------------------- events
+
+std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> frame,
+                                                  double now_s) {
+  now_s = advanceClock(now_s);
+  Actions out;
+  DecodedFrame decoded = decodeFrame(frame, key_, config_.max_frame_bytes);
+  if (!decoded.ok()) {
+    ++stats_.frames_dropped[static_cast<std::size_t>(decoded.drop)];
+    return out;
+  }
+  WireMessage& message = *decoded.message;
+  const RobotId sender = message.sender;
+  if (sender == self_) {  // its own broadcast, looped back
+    ++stats_.frames_dropped[static_cast<std::size_t>(FrameDrop::kOwnFrame)];
+    return out;
+  }
+  ++stats_.frames_accepted;
+
+  if (const auto* discovery = std::get_if<Discovery>(&message.body)) {
+    // "All nodes receiving the discovery message reply back with an acknowledgement"; "both
+    // the sender and receiver update their global knowledge and currently connected tables".
+    onContact(sender, discovery->sender_address, now_s, out);
+    if (peers_.isKnown(sender)) sendTo(sender, DiscoveryAck{self_address_}, out);
+  } else if (const auto* ack = std::get_if<DiscoveryAck>(&message.body)) {
+    onContact(sender, ack->sender_address, now_s, out);
+  } else {
+    // Any message exchanged resets the connected TTL (paper, "HOBOSnet").
+    onContact(sender, std::nullopt, now_s, out);
+    if (auto* directed = std::get_if<DirectedMessage>(&message.body)) {
+      receiveDirected(sender, std::move(*directed), now_s, out);
+    } else if (auto* item = std::get_if<FleetItem>(&message.body)) {
+      fleet_.markHeldBy(sender, item->key);
+      if (item->hops < std::numeric_limits<std::uint32_t>::max()) ++item->hops;  // this link
+      const FleetItemKey key = item->key;
+      std::vector<std::uint8_t> payload = item->payload;
+      if (key.origin != self_ && fleet_.add(std::move(*item))) {
+        ++stats_.fleet_items_received;
+        out.push_back(DeliverFleetItem{key, std::move(payload)});
+      } else {
+        ++stats_.fleet_duplicates;
+      }
+    } else if (const auto* summary = std::get_if<FleetSummary>(&message.body)) {
+      fleet_.applySummary(sender, *summary);
+    } else if (auto* position = std::get_if<PositionUpdate>(&message.body)) {
+      std::uint64_t& latest = position_received_[sender];
+      if (position->sequence > latest) {  // latest wins
+        latest = position->sequence;
+        out.push_back(DeliverPosition{sender, std::move(position->payload)});
+      } else {
+        ++stats_.positions_stale;
+      }
+    }
+  }
+  serviceQueue(now_s, out);
+  return out;
+}
+
+std::vector<NetAction> HobosNetNode::tick(double now_s) {
+  now_s = advanceClock(now_s);
+  Actions out;
+  for (const RobotId gone : peers_.expire(now_s)) fleet_.awaitSummary(gone);
+  stats_.queue_expired += queue_.expire(now_s);
+  std::erase_if(delivered_ids_, [&](const auto& entry) {
+    return entry.second + config_.seen_id_memory_s <= now_s;
+  });
+  resendOverdue(now_s, out);
+  discoveryTurn(now_s, out);
+  serviceQueue(now_s, out);
+  // Priorities: control and state updates above, then positions, then fleet items within
+  // the budget, so that large items never delay positions.
+  sendPositions(now_s, out);
+  sendFleetItems(now_s, out);
+  return out;
+}
+
+std::vector<NetAction> HobosNetNode::sendPayload(RobotId destination,
+                                                 std::vector<std::uint8_t> payload, double now_s) {
+  assert(destination != self_);
+  now_s = advanceClock(now_s);
+  Actions out;
+  originate(destination, AppPayload{std::move(payload)}, now_s, out);
+  return out;
+}
+
+std::vector<NetAction> HobosNetNode::broadcastState(const RobotState& state, double now_s) {
+  now_s = advanceClock(now_s);
+  state_ = state;
+  Actions out;
+  for (const auto& [robot, node] : peers_.known()) {
+    // The latest state supersedes the one still waiting for this robot.
+    for (auto it = awaiting_reply_.begin(); it != awaiting_reply_.end();) {
+      if (it->second.message.destination == robot &&
+          std::holds_alternative<GeneralInfo>(it->second.message.body)) {
+        queue_.erase(it->first);
+        it = awaiting_reply_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    originate(robot, currentGeneralInfo(), now_s, out);
+  }
+  return out;
+}
+
+bool HobosNetNode::publishFleetItem(std::uint32_t item, std::uint32_t version,
+                                    std::vector<std::uint8_t> payload) {
+  return fleet_.add(FleetItem{{self_, item, version}, 0, std::move(payload)});
+}
+
+void HobosNetNode::setPosition(std::vector<std::uint8_t> payload) {
+  position_payload_ = std::move(payload);
+  ++position_sequence_;
+}
+
+void HobosNetNode::reportObjectFound(ObjectId id, const Vec3d& location_world) {
+  objects_.add(FoundObject{id, self_, location_world});
+}
+
+// ---------------------------------------------------------------- helpers
+
+double HobosNetNode::advanceClock(double now_s) {
+  last_now_s_ = std::max(last_now_s_, now_s);  // time never goes back
+  return last_now_s_;
+}
+
+void HobosNetNode::sendTo(RobotId peer, const WireBody& body, Actions& out) {
+  const auto address = peers_.addressOf(peer);
+  if (!address) return;
+  std::vector<std::uint8_t> frame = encodeFrame(WireMessage{self_, body}, key_);
+  ++stats_.frames_sent;
+  stats_.bytes_sent += frame.size();
+  out.push_back(SendFrame{peer, *address, std::move(frame)});
+}
+
+void HobosNetNode::broadcast(const WireBody& body, Actions& out) {
+  std::vector<std::uint8_t> frame = encodeFrame(WireMessage{self_, body}, key_);
+  ++stats_.frames_sent;
+  stats_.bytes_sent += frame.size();
+  out.push_back(BroadcastDatagram{std::move(frame)});
+}
+
+void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& address, double now_s,
+                             Actions& out) {
+  if (!peers_.recordContact(peer, address, now_s)) return;
+  // Just came into reach: tell it what fleet data this node holds, so that it sends only
+  // what is missing; it does the same.
+  fleet_.awaitSummary(peer);
+  sendTo(peer, fleet_.summary(), out);
+}
+
+void HobosNetNode::originate(RobotId destination, DirectedBody body, double now_s, Actions& out) {
+  DirectedMessage message{
+      {self_, next_sequence_++}, destination, 0, config_.message_ttl_s, std::move(body)};
+  ++stats_.messages_originated;
+  // On-demand discovery: "if (unknown(destination) || destination.ttl < time)".
+  if (!peers_.isConnected(destination, now_s)) send_request_to_unreachable_ = true;
+  if (expectsReply(message.body)) awaiting_reply_[message.id] = {message, now_s};
+  dispatchOwn(std::move(message), now_s, out);
+}
+
+// Two-hop multicopy, first hop: "copies a message from the sender to all immediately
+// connected nodes"; the destination in reach gets it directly; nobody in reach: stored.
+void HobosNetNode::dispatchOwn(DirectedMessage message, double now_s, Actions& out) {
+  message.hops = 0;
+  if (peers_.isConnected(message.destination, now_s)) {
+    sendTo(message.destination, message, out);
+    return;
+  }
+  const std::vector<RobotId> connected = peers_.connected(now_s);
+  if (connected.empty()) {
+    queue_.store(std::move(message), now_s);
+    return;
+  }
+  for (const RobotId relay : connected) sendTo(relay, message, out);
+}
+
+void HobosNetNode::serviceQueue(double now_s, Actions& out) {
+  stats_.queue_expired += queue_.expire(now_s);
+  if (queue_.empty()) return;
+  // Store-carry-forward: whatever waits for a robot now in reach goes to it.
+  for (DirectedMessage& message : queue_.takeIf(
+           [&](const DirectedMessage& m) { return peers_.isConnected(m.destination, now_s); },
+           now_s)) {
+    const bool relayed = message.id.source != self_;
+    message.hops = relayed ? 1 : 0;  // a relay's copy is the second and last hop
+    if (relayed) ++stats_.messages_relayed;
+    sendTo(message.destination, message, out);
+  }
+  // This node's own messages stored while nobody was in reach: copied to the relays now in
+  // reach. A relay's stored copies go only to their destination (above).
+  if (peers_.connected(now_s).empty()) return;
+  for (DirectedMessage& message :
+       queue_.takeIf([&](const DirectedMessage& m) { return m.id.source == self_; }, now_s))
+    dispatchOwn(std::move(message), now_s, out);
+}
+
+// "If an original sender does not receive a reply within 40 seconds it resends the original
+// message, likely with updated state information."
+void HobosNetNode::resendOverdue(double now_s, Actions& out) {
+  std::vector<DirectedMessage> overdue;
+  for (auto it = awaiting_reply_.begin(); it != awaiting_reply_.end();) {
+    if (now_s - it->second.sent_s >= config_.resend_after_s) {
+      overdue.push_back(std::move(it->second.message));
+      queue_.erase(it->first);
+      it = awaiting_reply_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (DirectedMessage& message : overdue) {
+    ++stats_.resends;
+    if (std::holds_alternative<GeneralInfo>(message.body)) {
+      message.body = currentGeneralInfo();     // the updated state ...
+      message.id = {self_, next_sequence_++};  // ... is a new message
+    }
+    // Other messages keep their id, so that a destination that had them drops the copy
+    // and only answers again.
+    message.ttl_s = config_.message_ttl_s;
+    if (!peers_.isConnected(message.destination, now_s)) send_request_to_unreachable_ = true;
+    awaiting_reply_[message.id] = {message, now_s};
+    dispatchOwn(std::move(message), now_s, out);
+  }
+}
+
+// The paper's discovery loop, one turn per discovery_interval_s:
+//   proactive: if (isempty(global node list) || exist(stored messages)) send discovery
+//   on-demand: else if (send message request) and (unknown(destination) ||
+//              destination.ttl < time) send discovery
+void HobosNetNode::discoveryTurn(double now_s, Actions& out) {
+  if (now_s < next_discovery_turn_s_) return;
+  next_discovery_turn_s_ = now_s + config_.discovery_interval_s;
+  if (peers_.known().empty() || !queue_.empty()) {
+    ++stats_.discoveries_proactive;
+    broadcast(Discovery{self_address_}, out);
+  } else if (send_request_to_unreachable_) {
+    ++stats_.discoveries_on_demand;
+    broadcast(Discovery{self_address_}, out);
+  }
+  send_request_to_unreachable_ = false;
+}
+
+void HobosNetNode::sendPositions(double now_s, Actions& out) {
+  if (position_sequence_ == 0) return;
+  for (const RobotId peer : peers_.connected(now_s)) {
+    std::uint64_t& sent = position_sent_[peer];
+    if (sent >= position_sequence_) continue;
+    sent = position_sequence_;
+    const std::size_t before = stats_.bytes_sent;
+    sendTo(peer, PositionUpdate{position_sequence_, position_payload_}, out);
+    ++stats_.positions_sent;
+    fleet_credit_bytes_ -= double(stats_.bytes_sent - before);  // positions count, never wait
+  }
+}
+
+// Fleet items, round robin over the peers in reach, while the tick's budget lasts; the
+// excess of an item larger than what is left is taken from the next ticks.
+void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
+  const double budget = double(config_.tick_budget_bytes);
+  fleet_credit_bytes_ = std::min(fleet_credit_bytes_ + budget, budget);
+  const std::vector<RobotId> connected = peers_.connected(now_s);
+  if (connected.empty()) return;
+  bool progress = true;
+  while (fleet_credit_bytes_ > 0.0 && progress) {
+    progress = false;
+    for (std::size_t n = 0; n < connected.size() && fleet_credit_bytes_ > 0.0; ++n) {
+      const RobotId peer = connected[fleet_round_robin_++ % connected.size()];
+      const FleetItem* item = fleet_.nextFor(peer);
+      if (item == nullptr) continue;
+      const FleetItemKey key = item->key;
+      const std::size_t before = stats_.bytes_sent;
+      sendTo(peer, *item, out);
+      fleet_.markHeldBy(peer, key);
+      ++stats_.fleet_items_sent;
+      fleet_credit_bytes_ -= double(stats_.bytes_sent - before);
+      progress = true;
+    }
+  }
+}
+
+void HobosNetNode::receiveDirected(RobotId sender, DirectedMessage message, double now_s,
+                                   Actions& out) {
+  (void)sender;
+  if (message.destination == self_) {
+    handleForMe(message, now_s, out);
+    return;
+  }
+  // A relay "is then only allowed to forward a message specifically to the destination
+  // node": a copy that was relayed already (hop 1) goes no further.
+  if (message.hops >= 1) {
+    ++stats_.third_hop_refused;
+    return;
+  }
+  message.ttl_s = std::min(message.ttl_s, config_.message_ttl_s);
+  queue_.store(std::move(message), now_s);  // forwarded by serviceQueue when in reach
+}
+
+void HobosNetNode::handleForMe(const DirectedMessage& message, double now_s, Actions& out) {
+  const RobotId source = message.id.source;
+  if (delivered_ids_.contains(message.id)) {
+    ++stats_.duplicates_dropped;
+    if (wantsReceipt(message.body)) originate(source, Receipt{message.id}, now_s, out);
+    return;
+  }
+  delivered_ids_.emplace(message.id, now_s);
+  ++stats_.messages_delivered;
+  if (const auto* info = std::get_if<GeneralInfo>(&message.body)) {
+    out.push_back(DeliverGeneralInfo{source, *info});
+    originate(source, Receipt{message.id}, now_s, out);
+    // "If the receiver of the message determines that the sender knows of more objects that
+    // have been found it follows up with a query."
+    const bool knows_more = info->objects_known > objects_.size();
+    const bool knows_other = config_.query_on_object_digest_mismatch &&
+                             info->objects_known == objects_.size() &&
+                             info->objects_digest != objects_.digest();
+    const bool query_pending =
+        std::any_of(awaiting_reply_.begin(), awaiting_reply_.end(), [&](const auto& entry) {
+          return entry.second.message.destination == source &&
+                 std::holds_alternative<ObjectsQuery>(entry.second.message.body);
+        });
+    if ((knows_more || knows_other) && !query_pending)
+      originate(source, ObjectsQuery{}, now_s, out);
+  } else if (std::holds_alternative<ObjectsQuery>(message.body)) {
+    // "... to which the sender sends out an objects found message".
+    originate(source, ObjectsFound{objects_.all()}, now_s, out);
+  } else if (const auto* found = std::get_if<ObjectsFound>(&message.body)) {
+    for (const FoundObject& object : found->objects)
+      if (objects_.add(object)) out.push_back(DeliverFoundObject{object});
+    std::erase_if(awaiting_reply_, [&](const auto& entry) {
+      return entry.second.message.destination == source &&
+             std::holds_alternative<ObjectsQuery>(entry.second.message.body);
+    });
+  } else if (const auto* receipt = std::get_if<Receipt>(&message.body)) {
+    awaiting_reply_.erase(receipt->acknowledged);
+  } else if (const auto* app = std::get_if<AppPayload>(&message.body)) {
+    out.push_back(DeliverPayload{source, app->data});
+    originate(source, Receipt{message.id}, now_s, out);
+  }
+}
+
+GeneralInfo HobosNetNode::currentGeneralInfo() const {
+  return GeneralInfo{state_.position_world, static_cast<std::uint32_t>(objects_.size()),
+                     objects_.digest(), state_.timestamp_s};
+}
+
+}  // namespace hobos::net
