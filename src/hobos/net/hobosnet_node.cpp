@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <limits>
+#include <set>
 #include <string>
 
 #include "hobos/core/error.h"
@@ -61,8 +62,9 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
   if (const auto* discovery = std::get_if<Discovery>(&message.body)) {
     // "All nodes receiving the discovery message reply back with an acknowledgement"; "both
     // the sender and receiver update their global knowledge and currently connected tables".
-    onContact(sender, discovery->sender_address, now_s, out);
-    if (peers_.isKnown(sender)) sendTo(sender, DiscoveryAck{self_address_}, out);
+    const bool new_contact = peers_.recordContact(sender, discovery->sender_address, now_s);
+    sendTo(sender, DiscoveryAck{self_address_}, out);
+    if (new_contact) sendSummary(sender, true, out);
   } else if (const auto* ack = std::get_if<DiscoveryAck>(&message.body)) {
     onContact(sender, ack->sender_address, now_s, out);
   } else {
@@ -83,6 +85,7 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
       }
     } else if (const auto* summary = std::get_if<FleetSummary>(&message.body)) {
       fleet_.applySummary(sender, *summary);
+      if (summary->reply_requested) sendSummary(sender, false, out);
     } else if (auto* position = std::get_if<PositionUpdate>(&message.body)) {
       std::uint64_t& latest = position_received_[sender];
       if (position->sequence > latest) {  // latest wins
@@ -128,7 +131,10 @@ std::vector<NetAction> HobosNetNode::broadcastState(const RobotState& state, dou
   now_s = advanceClock(now_s);
   state_ = state;
   Actions out;
-  for (const auto& [robot, node] : peers_.known()) {
+  std::set<RobotId> destinations(config_.fleet_robots.begin(), config_.fleet_robots.end());
+  for (const auto& [robot, node] : peers_.known()) destinations.insert(robot);
+  destinations.erase(self_);
+  for (const RobotId robot : destinations) {
     // The latest state supersedes the one still waiting for this robot.
     for (auto it = awaiting_reply_.begin(); it != awaiting_reply_.end();) {
       if (it->second.message.destination == robot &&
@@ -186,8 +192,13 @@ void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& addr
   if (!peers_.recordContact(peer, address, now_s)) return;
   // Just came into reach: tell it what fleet data this node holds, so that it sends only
   // what is missing; it does the same.
-  fleet_.awaitSummary(peer);
-  sendTo(peer, fleet_.summary(), out);
+  sendSummary(peer, true, out);
+}
+
+void HobosNetNode::sendSummary(RobotId peer, bool reply_requested, Actions& out) {
+  FleetSummary summary = fleet_.summary();
+  summary.reply_requested = reply_requested;
+  sendTo(peer, summary, out);
 }
 
 void HobosNetNode::originate(RobotId destination, DirectedBody body, double now_s, Actions& out) {

@@ -43,7 +43,8 @@ class HobosNetNode {
   // Application data for one robot, carried by two-hop multicopy and resent until received.
   [[nodiscard]] std::vector<NetAction> sendPayload(RobotId destination,
                                                    std::vector<std::uint8_t> payload, double now_s);
-  // General info to every robot ever contacted (the previous one to each is superseded).
+  // General info to every robot of config.fleet_robots and every robot ever contacted (the
+  // previous one still waiting for each is superseded).
   [[nodiscard]] std::vector<NetAction> broadcastState(const RobotState& state, double now_s);
 
   // Fleet data of this robot, sent at ticks to every peer that lacks it. False if this
@@ -78,6 +79,7 @@ class HobosNetNode {
   void broadcast(const WireBody& body, Actions& out);
   void onContact(RobotId peer, const std::optional<NetAddress>& address, double now_s,
                  Actions& out);
+  void sendSummary(RobotId peer, bool reply_requested, Actions& out);
   void originate(RobotId destination, DirectedBody body, double now_s, Actions& out);
   void dispatchOwn(DirectedMessage message, double now_s, Actions& out);
   void serviceQueue(double now_s, Actions& out);

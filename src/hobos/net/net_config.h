@@ -5,6 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "hobos/core/ids.h"
 
 namespace hobos::net {
 
@@ -32,6 +35,10 @@ struct NetConfig {
   // determines that the sender knows of more objects"); true also queries when both know
   // as many but different ones (an order-free digest of the object ids differs).
   bool query_on_object_digest_mismatch = false;
+  // The robots of the fleet, when known in advance: state updates go to each of them, those
+  // never contacted included (the paper's on-demand discovery "if unknown(destination)").
+  // Empty: state updates go to the robots contacted so far.
+  std::vector<RobotId> fleet_robots;
   // Ports of the real transports (UDP discovery broadcast, TCP directed messages).
   std::uint16_t udp_port = 47470;
   std::uint16_t tcp_port = 47471;

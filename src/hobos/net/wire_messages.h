@@ -102,9 +102,11 @@ struct FleetItem {
   std::vector<std::uint8_t> payload;
   friend bool operator==(const FleetItem&, const FleetItem&) = default;
 };
-// The keys a node holds, sent to a peer when it becomes connected.
+// The keys a node holds, sent to a peer when it comes into reach, with a request for the
+// peer's own (which may not have seen a new connection: TTLs expire on each side alone).
 struct FleetSummary {
   std::vector<FleetItemKey> held;
+  bool reply_requested = false;
   friend bool operator==(const FleetSummary&, const FleetSummary&) = default;
 };
 // A robot's latest position (latest wins, never queued): the sequence orders them.
