@@ -44,6 +44,11 @@ class TestNetwork {
   }
 
   [[nodiscard]] HobosNetNode& node(std::size_t i) { return nodes_[i]; }
+  // Node i's robot restarts: a new node with `config` (e.g. a new incarnation), same address.
+  void restart(std::size_t i, const NetConfig& config) {
+    nodes_[i] = HobosNetNode(config, RobotId(i + 1), testAddress(i), testKey());
+    inboxes_[i] = Inbox{};
+  }
   [[nodiscard]] const Inbox& inbox(std::size_t i) const { return inboxes_[i]; }
   [[nodiscard]] std::size_t size() const { return nodes_.size(); }
   [[nodiscard]] std::size_t framesLost() const { return frames_lost_; }

@@ -18,7 +18,11 @@ FleetSummary FleetStore::summary() const {
 
 void FleetStore::applySummary(RobotId peer, const FleetSummary& summary) {
   PeerKnowledge& knowledge = peers_[peer];
-  knowledge.held.insert(summary.held.begin(), summary.held.end());  // knowledge only grows
+  if (knowledge.incarnation != summary.incarnation) {  // restarted: it lost what it held
+    knowledge = PeerKnowledge{};
+    knowledge.incarnation = summary.incarnation;
+  }
+  knowledge.held.insert(summary.held.begin(), summary.held.end());  // else knowledge only grows
   knowledge.summary_received = true;
 }
 

@@ -26,7 +26,8 @@ class FleetStore {
   [[nodiscard]] FleetSummary summary() const;
 
   // What `peer` holds: an item it sent or was sent, or its summary (which also allows
-  // sending it items: before its summary arrives nothing is sent to it).
+  // sending it items: before its summary arrives nothing is sent to it). A summary of a new
+  // incarnation of the peer replaces what was known of it.
   void markHeldBy(RobotId peer, const FleetItemKey& key) { peers_[peer].held.insert(key); }
   void applySummary(RobotId peer, const FleetSummary& summary);
   // Out of reach: its next summary is awaited before sending it more (knowledge is kept).
@@ -42,6 +43,7 @@ class FleetStore {
     std::set<FleetItemKey> held;
     std::size_t cursor = 0;  // every item before it is held by the peer or may not travel
     bool summary_received = false;
+    std::uint32_t incarnation = 0;
   };
   [[nodiscard]] bool mayTravel(const FleetItem& item) const {
     return max_hops_ == 0 || item.hops < max_hops_;

@@ -91,6 +91,7 @@ wire::Envelope toProto(const WireMessage& message) {
           auto* p = e.mutable_fleet_summary();
           for (const FleetItemKey& key : body.held) toProto(key, p->add_held());
           p->set_reply_requested(body.reply_requested);
+          p->set_incarnation(body.incarnation);
         } else if constexpr (std::is_same_v<T, PositionUpdate>) {
           auto* p = e.mutable_position();
           p->set_sequence(body.sequence);
@@ -175,6 +176,7 @@ std::optional<WireBody> fromProtoBody(const wire::Envelope& e) {
       summary.held.reserve(e.fleet_summary().held_size());
       for (const auto& key : e.fleet_summary().held()) summary.held.push_back(fromProto(key));
       summary.reply_requested = e.fleet_summary().reply_requested();
+      summary.incarnation = e.fleet_summary().incarnation();
       return summary;
     }
     case wire::Envelope::kPosition:

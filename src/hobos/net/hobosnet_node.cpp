@@ -38,7 +38,11 @@ HobosNetNode::HobosNetNode(const NetConfig& config, RobotId self, NetAddress sel
       self_address_(std::move(self_address)),
       key_(key),
       peers_(config.connected_ttl_s),
-      fleet_(config.fleet_max_hops) {}
+      queue_(config.max_stored_messages),
+      fleet_(config.fleet_max_hops),
+      // Ids and position sequences of this run come after those of every earlier run.
+      next_sequence_((std::uint64_t{config.incarnation} << 32) + 1),
+      position_sequence_(std::uint64_t{config.incarnation} << 32) {}
 
 // ---------------------------------------------------------------- events
 
@@ -157,6 +161,7 @@ bool HobosNetNode::publishFleetItem(std::uint32_t item, std::uint32_t version,
 
 void HobosNetNode::setPosition(std::vector<std::uint8_t> payload) {
   position_payload_ = std::move(payload);
+  position_set_ = true;
   ++position_sequence_;
 }
 
@@ -198,6 +203,7 @@ void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& addr
 void HobosNetNode::sendSummary(RobotId peer, bool reply_requested, Actions& out) {
   FleetSummary summary = fleet_.summary();
   summary.reply_requested = reply_requested;
+  summary.incarnation = config_.incarnation;
   sendTo(peer, summary, out);
 }
 
@@ -293,7 +299,7 @@ void HobosNetNode::discoveryTurn(double now_s, Actions& out) {
 }
 
 void HobosNetNode::sendPositions(double now_s, Actions& out) {
-  if (position_sequence_ == 0) return;
+  if (!position_set_) return;
   for (const RobotId peer : peers_.connected(now_s)) {
     std::uint64_t& sent = position_sent_[peer];
     if (sent >= position_sequence_) continue;

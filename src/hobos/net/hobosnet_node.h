@@ -103,14 +103,15 @@ class HobosNetNode {
   NetStats stats_;
 
   double last_now_s_ = 0.0;
-  std::uint64_t next_sequence_ = 1;
+  std::uint64_t next_sequence_;
   std::map<MessageId, AwaitingReply> awaiting_reply_;
   std::map<MessageId, double> delivered_ids_;  // id -> when first delivered
   RobotState state_;
   double next_discovery_turn_s_ = -1e300;
   bool send_request_to_unreachable_ = false;  // since the last discovery turn
+  bool position_set_ = false;
   std::vector<std::uint8_t> position_payload_;
-  std::uint64_t position_sequence_ = 0;
+  std::uint64_t position_sequence_;
   std::map<RobotId, std::uint64_t> position_sent_;      // latest sequence sent to each peer
   std::map<RobotId, std::uint64_t> position_received_;  // latest sequence delivered per robot
   double fleet_credit_bytes_ = 0.0;

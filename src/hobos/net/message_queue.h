@@ -18,8 +18,11 @@ struct StoredMessage {
 
 class MessageQueue {
  public:
+  explicit MessageQueue(std::size_t capacity) : capacity_(capacity) {}
+
   // Keeps `message` until now_s + message.ttl_s (its own TTL). False if a message with
-  // the same id is already stored (it is not stored twice).
+  // the same id is already stored (it is not stored twice). When full, the message that
+  // would expire first is dropped to make room (counted in evicted()).
   bool store(DirectedMessage message, double now_s);
   // Drops the messages whose TTL has passed; returns how many.
   std::size_t expire(double now_s);
@@ -34,8 +37,11 @@ class MessageQueue {
   [[nodiscard]] bool empty() const { return stored_.empty(); }
   [[nodiscard]] std::size_t size() const { return stored_.size(); }
   [[nodiscard]] const std::map<MessageId, StoredMessage>& stored() const { return stored_; }
+  [[nodiscard]] std::size_t evicted() const { return evicted_; }
 
  private:
+  std::size_t capacity_;
+  std::size_t evicted_ = 0;
   std::map<MessageId, StoredMessage> stored_;
 };
 

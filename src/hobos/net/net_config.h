@@ -30,7 +30,13 @@ struct NetConfig {
   // Frames longer than this are refused (a length field that lies, or a hostile peer).
   std::size_t max_frame_bytes = 8 * 1024 * 1024;
   // How long a delivered message id is remembered to drop its duplicates.
-  double seen_id_memory_s = 120.0;
+  double seen_id_memory_s = 600.0;
+  // Messages a node stores for others at most (relays included); the oldest go first.
+  std::size_t max_stored_messages = 4096;
+  // Which run of this robot's software this is (e.g. its start time in seconds): message ids
+  // and position sequences start above those of earlier runs, and peers learn from a new
+  // incarnation that the robot lost its fleet data and must be sent it again.
+  std::uint32_t incarnation = 0;
   // The paper queries a peer only when it knows more found objects ("if the receiver ...
   // determines that the sender knows of more objects"); true also queries when both know
   // as many but different ones (an order-free digest of the object ids differs).

@@ -107,6 +107,7 @@ struct FleetItem {
 struct FleetSummary {
   std::vector<FleetItemKey> held;
   bool reply_requested = false;
+  std::uint32_t incarnation = 0;  // of the sender: a new one holds only what it lists
   friend bool operator==(const FleetSummary&, const FleetSummary&) = default;
 };
 // A robot's latest position (latest wins, never queued): the sequence orders them.
