@@ -38,6 +38,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # HOBOSnet (net layer): protobuf messages in frames authenticated with libsodium.
 find_package(Protobuf REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(Boost 1.74 REQUIRED)  # Asio, for HOBOSnet's socket transport
+find_package(Threads REQUIRED)
 
 # Warnings for our own targets only.
 function(hobos_warnings target)

@@ -7,7 +7,7 @@ foreach(layer core tsdf manifold align query plan explore agent io sim mission n
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
     if(layer STREQUAL "net")  # net is usable without mapping: its tests link only it
-      target_link_libraries(test_${layer} PRIVATE hobos::net GTest::gtest_main)
+      target_link_libraries(test_${layer} PRIVATE hobos::net_transport GTest::gtest_main)
     else()
       target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
     endif()

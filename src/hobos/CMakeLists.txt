@@ -28,6 +28,11 @@ protobuf_generate(TARGET hobos_net LANGUAGE cpp
                   PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/net/hobosnet.proto)
 target_include_directories(hobos_net PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_BINARY_DIR}/generated/hobos)
+# HOBOSnet's real transport (Boost.Asio sockets), apart so that the state machine has none.
+add_library(hobos_net_transport net/transport/asio_transport.cpp)
+add_library(hobos::net_transport ALIAS hobos_net_transport)
+target_link_libraries(hobos_net_transport PUBLIC hobos::net Boost::headers Threads::Threads)
+hobos_warnings(hobos_net_transport)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)

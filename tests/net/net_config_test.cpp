@@ -55,8 +55,8 @@ TEST(NetConfigTest, InvalidValuesAreNamed) {
   c.seen_id_memory_s = 5.0;
   expectInvalid(c, "seen_id_memory_s");
   c = {};
-  c.udp_port = 0;
-  expectInvalid(c, "udp_port");
+  c.max_stored_messages = 0;
+  expectInvalid(c, "max_stored_messages");
 }
 
 TEST(NetConfigTest, ANodeRefusesAnInvalidConfig) {

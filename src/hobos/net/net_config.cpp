@@ -27,7 +27,6 @@ bool NetConfig::isValid(std::string* error) const {
   if (!positiveFinite(seen_id_memory_s) || seen_id_memory_s < message_ttl_s)
     return fail(error, "seen_id_memory_s must be finite and >= message_ttl_s");
   if (max_stored_messages == 0) return fail(error, "max_stored_messages must be > 0");
-  if (udp_port == 0 || tcp_port == 0) return fail(error, "udp_port and tcp_port must be > 0");
   return true;
 }
 

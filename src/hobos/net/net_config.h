@@ -45,7 +45,8 @@ struct NetConfig {
   // never contacted included (the paper's on-demand discovery "if unknown(destination)").
   // Empty: state updates go to the robots contacted so far.
   std::vector<RobotId> fleet_robots;
-  // Ports of the real transports (UDP discovery broadcast, TCP directed messages).
+  // Ports of the real transports (UDP discovery broadcast, TCP directed messages); 0 binds
+  // any free port (tests on one host, with explicit discovery targets).
   std::uint16_t udp_port = 47470;
   std::uint16_t tcp_port = 47471;
 
