@@ -69,6 +69,43 @@ TEST(FleetDataTest, ItemsFlowAgainWhenOnlyOneSideSawTheConnectionExpire) {
   EXPECT_EQ(countByKey(net.inbox(1).items), (std::map<FleetItemKey, int>{{{1, 1, 1}, 1}}));
 }
 
+TEST(FleetDataTest, ALostSummaryIsAskedForAgain) {
+  // Two nodes wired by hand: node 0's summaries to node 1 are lost when they first meet.
+  NetConfig config;
+  HobosNetNode a(config, 1, testing::testAddress(0), testing::testKey());
+  HobosNetNode b(config, 2, testing::testAddress(1), testing::testKey());
+  b.publishFleetItem(5, 1, {5});
+  auto isSummary = [](const NetAction& action) {
+    const auto* send = std::get_if<SendFrame>(&action);
+    return send && std::holds_alternative<FleetSummary>(
+                       decodeFrame(send->frame, testing::testKey(), 1 << 20).message->body);
+  };
+  std::vector<std::pair<HobosNetNode*, NetAction>> wire;
+  auto carry = [&](HobosNetNode& from, std::vector<NetAction> actions, double t,
+                   bool lose_summary) {
+    for (auto& action : actions) wire.emplace_back(&from, std::move(action));
+    while (!wire.empty()) {
+      auto [sender, action] = std::move(wire.front());
+      wire.erase(wire.begin());
+      if (lose_summary && sender == &a && isSummary(action)) continue;
+      HobosNetNode& to = sender == &a ? b : a;
+      const std::vector<std::uint8_t>* frame = nullptr;
+      if (const auto* send = std::get_if<SendFrame>(&action)) frame = &send->frame;
+      if (const auto* datagram = std::get_if<BroadcastDatagram>(&action)) frame = &datagram->frame;
+      if (frame == nullptr) continue;
+      for (auto& next : to.receiveFrame(*frame, t)) wire.emplace_back(&to, std::move(next));
+    }
+  };
+  carry(a, a.tick(0.0), 0.0, true);  // discovery, acknowledgement, summaries (a's lost)
+  ASSERT_TRUE(b.peers().isConnected(1, 0.0));
+  for (double t = 0.5; t < 5.0; t += 0.5) carry(b, b.tick(t), t, false);
+  EXPECT_EQ(b.stats().fleet_items_sent, 0u);  // it waits for node 0's summary ...
+  carry(b, b.tick(5.0), 5.0, false);          // ... asks again after summary_retry_s ...
+  carry(b, b.tick(5.5), 5.5, false);
+  EXPECT_EQ(b.stats().fleet_items_sent, 1u);  // ... and sends
+  EXPECT_TRUE(a.fleet().holds({2, 5, 1}));
+}
+
 TEST(FleetDataTest, ARelayPassesItemsOnWhenOriginAndReceiverNeverMeet) {
   TestNetwork net(3, NetConfig{}, anyOf({during(0, 1, 0.0, 20.0), during(1, 2, 20.0, 1e9)}));
   net.setApplication(positionsAndState(net, 5.0));

@@ -112,6 +112,7 @@ std::vector<NetAction> HobosNetNode::tick(double now_s) {
   std::erase_if(delivered_ids_, [&](const auto& entry) {
     return entry.second + config_.seen_id_memory_s <= now_s;
   });
+  requestMissingSummaries(now_s, out);
   resendOverdue(now_s, out);
   discoveryTurn(now_s, out);
   serviceQueue(now_s, out);
@@ -201,6 +202,7 @@ void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& addr
 }
 
 void HobosNetNode::sendSummary(RobotId peer, bool reply_requested, Actions& out) {
+  if (reply_requested) summary_requested_s_[peer] = last_now_s_;
   FleetSummary summary = fleet_.summary();
   summary.reply_requested = reply_requested;
   summary.incarnation = config_.incarnation;
@@ -251,6 +253,15 @@ void HobosNetNode::serviceQueue(double now_s, Actions& out) {
   for (DirectedMessage& message :
        queue_.takeIf([&](const DirectedMessage& m) { return m.id.source == self_; }, now_s))
     dispatchOwn(std::move(message), now_s, out);
+}
+
+void HobosNetNode::requestMissingSummaries(double now_s, Actions& out) {
+  for (const RobotId peer : peers_.connected(now_s)) {
+    if (fleet_.summaryReceived(peer)) continue;
+    const auto asked = summary_requested_s_.find(peer);
+    if (asked == summary_requested_s_.end() || now_s - asked->second >= config_.summary_retry_s)
+      sendSummary(peer, true, out);
+  }
 }
 
 // "If an original sender does not receive a reply within 40 seconds it resends the original

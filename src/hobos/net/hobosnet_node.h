@@ -83,6 +83,7 @@ class HobosNetNode {
   void originate(RobotId destination, DirectedBody body, double now_s, Actions& out);
   void dispatchOwn(DirectedMessage message, double now_s, Actions& out);
   void serviceQueue(double now_s, Actions& out);
+  void requestMissingSummaries(double now_s, Actions& out);
   void resendOverdue(double now_s, Actions& out);
   void discoveryTurn(double now_s, Actions& out);
   void sendPositions(double now_s, Actions& out);
@@ -114,6 +115,7 @@ class HobosNetNode {
   std::uint64_t position_sequence_;
   std::map<RobotId, std::uint64_t> position_sent_;      // latest sequence sent to each peer
   std::map<RobotId, std::uint64_t> position_received_;  // latest sequence delivered per robot
+  std::map<RobotId, double> summary_requested_s_;       // when each peer was last asked
   double fleet_credit_bytes_ = 0.0;
   std::size_t fleet_round_robin_ = 0;
 };

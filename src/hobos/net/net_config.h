@@ -24,6 +24,9 @@ struct NetConfig {
   // "Two-hop multicopy": a copy travels source -> relay -> destination, never further. Fleet
   // items obey the same limit; 0 lets them spread hop by hop to every robot (epidemic).
   std::uint32_t fleet_max_hops = 2;
+  // A connected peer whose summary of fleet data has not arrived (a frame lost when a
+  // connection broke) is asked again after this long; nothing is sent it until then.
+  double summary_retry_s = 5.0;
   // Bytes a node may send per tick for fleet items, after positions and control messages; a
   // larger item still goes out alone and its excess is taken from the next ticks.
   std::size_t tick_budget_bytes = 256 * 1024;
