@@ -13,7 +13,12 @@ endif()
 
 option(HOBOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HOBOS_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(HOBOS_FUZZ "Build the libFuzzer targets (Clang only; tests/fuzz/)" OFF)
 option(HOBOS_TSAN "Build with ThreadSanitizer (-fsanitize=thread)" OFF)
+if(HOBOS_FUZZ)  # coverage for libFuzzer and sanitizers in every target; the fuzzers link libFuzzer
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(HOBOS_TSAN)
   add_compile_options(-fsanitize=thread)
   add_link_options(-fsanitize=thread)
