@@ -70,3 +70,10 @@ if(Open3D_FOUND AND OpenMP_CXX_FOUND)
 else()
   message(STATUS "icp_bench: Open3D (or OpenMP) not found, building the HOBOS-only variant")
 endif()
+
+# net_fleet_sim: HOBOSnet in a sparse mobile fleet on a fake clock (in-process network of the
+# net tests): delivery of fleet items, latency and traffic, two-hop (paper) against epidemic.
+add_executable(net_fleet_sim net_fleet_sim.cpp)
+target_link_libraries(net_fleet_sim PRIVATE hobos::net CLI11::CLI11)
+target_include_directories(net_fleet_sim PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+hobos_warnings(net_fleet_sim)

@@ -69,6 +69,21 @@ TEST(FleetDataTest, ItemsFlowAgainWhenOnlyOneSideSawTheConnectionExpire) {
   EXPECT_EQ(countByKey(net.inbox(1).items), (std::map<FleetItemKey, int>{{{1, 1, 1}, 1}}));
 }
 
+TEST(FleetDataTest, PeersInReachAreToldOfNewItemsSoTheyDoNotSendThemToo) {
+  // Robot 4's item reaches node 0 through node 1 at once; node 2, in reach of node 0 all
+  // along, gets the item itself only at 30 s (from robot 4) and must not send it to node 0.
+  NetConfig config;
+  config.fleet_robots = {1, 2, 3, 4};  // so that robots 3 and 4 look for each other
+  TestNetwork net(4, config, anyOf({pairs({{3, 1}, {1, 0}, {0, 2}}), during(2, 3, 30.0, 1e9)}));
+  net.setApplication(positionsAndState(net, 5.0));
+  net.node(3).publishFleetItem(1, 1, std::vector<std::uint8_t>(1000, 4));
+  net.run(0.0, 40.0, 0.1);
+  ASSERT_TRUE(net.node(2).fleet().holds({4, 1, 1}));
+  EXPECT_EQ(countByKey(net.inbox(0).items), (std::map<FleetItemKey, int>{{{4, 1, 1}, 1}}));
+  EXPECT_EQ(net.node(0).stats().fleet_duplicates, 0u);
+  EXPECT_EQ(net.node(2).stats().fleet_items_sent, 0u);
+}
+
 TEST(FleetDataTest, ALostSummaryIsAskedForAgain) {
   // Two nodes wired by hand: node 0's summaries to node 1 are lost when they first meet.
   NetConfig config;

@@ -9,21 +9,34 @@ bool FleetStore::add(FleetItem item) {
   return true;
 }
 
-FleetSummary FleetStore::summary() const {
+FleetSummary FleetStore::summaryFor(RobotId peer) {
   FleetSummary summary;
   summary.held.reserve(index_.size());
   for (const auto& [key, at] : index_) summary.held.push_back(key);
+  peers_[peer].told = items_.size();
   return summary;
+}
+
+std::vector<FleetItemKey> FleetStore::newsFor(RobotId peer, RobotId self) {
+  PeerKnowledge& knowledge = peers_[peer];
+  std::vector<FleetItemKey> news;
+  for (; knowledge.told < items_.size(); ++knowledge.told) {
+    const FleetItemKey& key = items_[knowledge.told].key;
+    if (key.origin != self && !knowledge.held.contains(key)) news.push_back(key);
+  }
+  return news;
 }
 
 void FleetStore::applySummary(RobotId peer, const FleetSummary& summary) {
   PeerKnowledge& knowledge = peers_[peer];
   if (knowledge.incarnation != summary.incarnation) {  // restarted: it lost what it held
+    const std::size_t told = knowledge.told;
     knowledge = PeerKnowledge{};
+    knowledge.told = told;
     knowledge.incarnation = summary.incarnation;
   }
   knowledge.held.insert(summary.held.begin(), summary.held.end());  // else knowledge only grows
-  knowledge.summary_received = true;
+  if (!summary.news_only) knowledge.summary_received = true;
 }
 
 bool FleetStore::summaryReceived(RobotId peer) const {

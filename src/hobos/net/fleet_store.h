@@ -23,7 +23,12 @@ class FleetStore {
   bool add(FleetItem item);
   [[nodiscard]] bool holds(const FleetItemKey& key) const { return index_.contains(key); }
   [[nodiscard]] std::size_t size() const { return items_.size(); }
-  [[nodiscard]] FleetSummary summary() const;
+  // Every key held; remembers that `peer` is told of all of them (for news()).
+  [[nodiscard]] FleetSummary summaryFor(RobotId peer);
+  // The keys this node came to hold since `peer` was last told (by summaryFor or news),
+  // other than its own items and those the peer holds: so that the peer does not send them
+  // here too.
+  [[nodiscard]] std::vector<FleetItemKey> newsFor(RobotId peer, RobotId self);
 
   // What `peer` holds: an item it sent or was sent, or its summary (which also allows
   // sending it items: before its summary arrives nothing is sent to it). A summary of a new
@@ -42,6 +47,7 @@ class FleetStore {
   struct PeerKnowledge {
     std::set<FleetItemKey> held;
     std::size_t cursor = 0;  // every item before it is held by the peer or may not travel
+    std::size_t told = 0;    // the peer was told of every item before it
     bool summary_received = false;
     std::uint32_t incarnation = 0;
   };

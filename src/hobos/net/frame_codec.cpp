@@ -92,6 +92,7 @@ wire::Envelope toProto(const WireMessage& message) {
           for (const FleetItemKey& key : body.held) toProto(key, p->add_held());
           p->set_reply_requested(body.reply_requested);
           p->set_incarnation(body.incarnation);
+          p->set_news_only(body.news_only);
         } else if constexpr (std::is_same_v<T, PositionUpdate>) {
           auto* p = e.mutable_position();
           p->set_sequence(body.sequence);
@@ -177,6 +178,7 @@ std::optional<WireBody> fromProtoBody(const wire::Envelope& e) {
       for (const auto& key : e.fleet_summary().held()) summary.held.push_back(fromProto(key));
       summary.reply_requested = e.fleet_summary().reply_requested();
       summary.incarnation = e.fleet_summary().incarnation();
+      summary.news_only = e.fleet_summary().news_only();
       return summary;
     }
     case wire::Envelope::kPosition:

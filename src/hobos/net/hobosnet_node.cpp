@@ -68,7 +68,10 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
     // the sender and receiver update their global knowledge and currently connected tables".
     const bool new_contact = peers_.recordContact(sender, discovery->sender_address, now_s);
     sendTo(sender, DiscoveryAck{self_address_}, out);
-    if (new_contact) sendSummary(sender, true, out);
+    if (new_contact) {
+      queue_may_move_ = true;
+      sendSummary(sender, true, out);
+    }
   } else if (const auto* ack = std::get_if<DiscoveryAck>(&message.body)) {
     onContact(sender, ack->sender_address, now_s, out);
   } else {
@@ -100,7 +103,9 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
       }
     }
   }
-  serviceQueue(now_s, out);
+  // Stored messages move only when a robot came into reach or a message was stored.
+  if (queue_may_move_) serviceQueue(now_s, out);
+  queue_may_move_ = false;
   return out;
 }
 
@@ -119,6 +124,7 @@ std::vector<NetAction> HobosNetNode::tick(double now_s) {
   // Priorities: control and state updates above, then positions, then fleet items within
   // the budget, so that large items never delay positions.
   sendPositions(now_s, out);
+  sendFleetNews(now_s, out);
   sendFleetItems(now_s, out);
   return out;
 }
@@ -196,6 +202,7 @@ void HobosNetNode::broadcast(const WireBody& body, Actions& out) {
 void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& address, double now_s,
                              Actions& out) {
   if (!peers_.recordContact(peer, address, now_s)) return;
+  queue_may_move_ = true;
   // Just came into reach: tell it what fleet data this node holds, so that it sends only
   // what is missing; it does the same.
   sendSummary(peer, true, out);
@@ -203,7 +210,7 @@ void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& addr
 
 void HobosNetNode::sendSummary(RobotId peer, bool reply_requested, Actions& out) {
   if (reply_requested) summary_requested_s_[peer] = last_now_s_;
-  FleetSummary summary = fleet_.summary();
+  FleetSummary summary = fleet_.summaryFor(peer);
   summary.reply_requested = reply_requested;
   summary.incarnation = config_.incarnation;
   sendTo(peer, summary, out);
@@ -322,6 +329,17 @@ void HobosNetNode::sendPositions(double now_s, Actions& out) {
   }
 }
 
+// News of the fleet items that came in since a peer in reach was last told: small, sent
+// before any item so that two peers rarely send this node the same item.
+void HobosNetNode::sendFleetNews(double now_s, Actions& out) {
+  for (const RobotId peer : peers_.connected(now_s)) {
+    if (!fleet_.summaryReceived(peer)) continue;  // its full summary is still to come
+    std::vector<FleetItemKey> news = fleet_.newsFor(peer, self_);
+    if (news.empty()) continue;
+    sendTo(peer, FleetSummary{std::move(news), false, config_.incarnation, true}, out);
+  }
+}
+
 // Fleet items, round robin over the peers in reach, while the tick's budget lasts; the
 // excess of an item larger than what is left is taken from the next ticks.
 void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
@@ -361,7 +379,7 @@ void HobosNetNode::receiveDirected(RobotId sender, DirectedMessage message, doub
     return;
   }
   message.ttl_s = std::min(message.ttl_s, config_.message_ttl_s);
-  queue_.store(std::move(message), now_s);  // forwarded by serviceQueue when in reach
+  if (queue_.store(std::move(message), now_s)) queue_may_move_ = true;  // forwarded when in reach
 }
 
 void HobosNetNode::handleForMe(const DirectedMessage& message, double now_s, Actions& out) {

@@ -87,6 +87,7 @@ class HobosNetNode {
   void resendOverdue(double now_s, Actions& out);
   void discoveryTurn(double now_s, Actions& out);
   void sendPositions(double now_s, Actions& out);
+  void sendFleetNews(double now_s, Actions& out);
   void sendFleetItems(double now_s, Actions& out);
   void receiveDirected(RobotId sender, DirectedMessage message, double now_s, Actions& out);
   void handleForMe(const DirectedMessage& message, double now_s, Actions& out);
@@ -110,6 +111,7 @@ class HobosNetNode {
   RobotState state_;
   double next_discovery_turn_s_ = -1e300;
   bool send_request_to_unreachable_ = false;  // since the last discovery turn
+  bool queue_may_move_ = false;               // in the frame being received
   bool position_set_ = false;
   std::vector<std::uint8_t> position_payload_;
   std::uint64_t position_sequence_;

@@ -103,11 +103,13 @@ struct FleetItem {
   friend bool operator==(const FleetItem&, const FleetItem&) = default;
 };
 // The keys a node holds, sent to a peer when it comes into reach, with a request for the
-// peer's own (which may not have seen a new connection: TTLs expire on each side alone).
+// peer's own (which may not have seen a new connection: TTLs expire on each side alone);
+// then, while in reach, the news: keys it came to hold since, so that nobody sends it those.
 struct FleetSummary {
   std::vector<FleetItemKey> held;
   bool reply_requested = false;
   std::uint32_t incarnation = 0;  // of the sender: a new one holds only what it lists
+  bool news_only = false;         // only the keys the sender came to hold since the last
   friend bool operator==(const FleetSummary&, const FleetSummary&) = default;
 };
 // A robot's latest position (latest wins, never queued): the sequence orders them.
