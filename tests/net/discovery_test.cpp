@@ -86,6 +86,20 @@ TEST(DiscoveryTest, OnDemandForAnUnknownDestination) {
   EXPECT_EQ(net.node(0).stats().discoveries_on_demand, 1u);
 }
 
+TEST(DiscoveryTest, ADestinationFoundOnDemandGetsTheMessageDirectly) {
+  // Node 2 comes into reach of node 0 just after the message is sent.
+  TestNetwork net(3, NetConfig{}, anyOf({pairs({{0, 1}}), during(0, 2, 2.6, 1e9)}));
+  net.run(0.0, 2.25, 0.25);
+  net.route(0, net.node(0).sendPayload(3, {7}, 2.5), 2.5);
+  EXPECT_TRUE(net.inbox(2).payloads.empty());
+  net.tick(3.0);  // the on-demand discovery finds robot 3, which gets the payload
+  EXPECT_EQ(net.node(0).stats().discoveries_on_demand, 1u);
+  ASSERT_EQ(net.inbox(2).payloads.size(), 1u);
+  EXPECT_EQ(net.node(0).awaitingReply(), 0u);
+  net.run(3.25, 60.0, 0.25);
+  EXPECT_EQ(net.inbox(2).payloads.size(), 1u);
+}
+
 TEST(DiscoveryTest, OnDemandForADestinationWhoseTtlExpired) {
   // Node 2 stays in reach (positions at every tick); node 1 is in reach only at first.
   TestNetwork net(3, NetConfig{}, anyOf({during(0, 1, 0.0, 5.0), pairs({{0, 2}})}));

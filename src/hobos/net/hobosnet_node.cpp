@@ -71,6 +71,7 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
     if (new_contact) {
       queue_may_move_ = true;
       sendSummary(sender, true, out);
+      handAwaitingTo(sender, now_s, out);
     }
   } else if (const auto* ack = std::get_if<DiscoveryAck>(&message.body)) {
     onContact(sender, ack->sender_address, now_s, out);
@@ -206,6 +207,21 @@ void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& addr
   // Just came into reach: tell it what fleet data this node holds, so that it sends only
   // what is missing; it does the same.
   sendSummary(peer, true, out);
+  handAwaitingTo(peer, now_s, out);
+}
+
+// A destination found (e.g. by the on-demand discovery that a message to it started) gets
+// directly what was sent to it through relays and is still unanswered.
+void HobosNetNode::handAwaitingTo(RobotId peer, double now_s, Actions& out) {
+  for (auto& [id, awaiting] : awaiting_reply_) {
+    if (awaiting.message.destination != peer || awaiting.handed_to_destination) continue;
+    awaiting.handed_to_destination = true;
+    queue_.erase(id);
+    DirectedMessage message = awaiting.message;
+    message.hops = 0;
+    message.ttl_s = std::max(0.0, config_.message_ttl_s - (now_s - awaiting.sent_s));
+    sendTo(peer, message, out);
+  }
 }
 
 void HobosNetNode::sendSummary(RobotId peer, bool reply_requested, Actions& out) {
@@ -222,7 +238,8 @@ void HobosNetNode::originate(RobotId destination, DirectedBody body, double now_
   ++stats_.messages_originated;
   // On-demand discovery: "if (unknown(destination) || destination.ttl < time)".
   if (!peers_.isConnected(destination, now_s)) send_request_to_unreachable_ = true;
-  if (expectsReply(message.body)) awaiting_reply_[message.id] = {message, now_s};
+  if (expectsReply(message.body))
+    awaiting_reply_[message.id] = {message, now_s, peers_.isConnected(destination, now_s)};
   dispatchOwn(std::move(message), now_s, out);
 }
 
@@ -294,7 +311,7 @@ void HobosNetNode::resendOverdue(double now_s, Actions& out) {
     // and only answers again.
     message.ttl_s = config_.message_ttl_s;
     if (!peers_.isConnected(message.destination, now_s)) send_request_to_unreachable_ = true;
-    awaiting_reply_[message.id] = {message, now_s};
+    awaiting_reply_[message.id] = {message, now_s, peers_.isConnected(message.destination, now_s)};
     dispatchOwn(std::move(message), now_s, out);
   }
 }

@@ -72,6 +72,7 @@ class HobosNetNode {
   struct AwaitingReply {
     DirectedMessage message;
     double sent_s = 0.0;
+    bool handed_to_destination = false;
   };
 
   double advanceClock(double now_s);
@@ -80,6 +81,7 @@ class HobosNetNode {
   void onContact(RobotId peer, const std::optional<NetAddress>& address, double now_s,
                  Actions& out);
   void sendSummary(RobotId peer, bool reply_requested, Actions& out);
+  void handAwaitingTo(RobotId peer, double now_s, Actions& out);
   void originate(RobotId destination, DirectedBody body, double now_s, Actions& out);
   void dispatchOwn(DirectedMessage message, double now_s, Actions& out);
   void serviceQueue(double now_s, Actions& out);
