@@ -88,6 +88,7 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
       if (key.origin != self_ && fleet_.add(std::move(*item))) {
         ++stats_.fleet_items_received;
         out.push_back(DeliverFleetItem{key, std::move(payload)});
+        sendFleetNews(now_s, out);  // at once: the other peers in reach may be about to send it
       } else {
         ++stats_.fleet_duplicates;
       }
