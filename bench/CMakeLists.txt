@@ -77,3 +77,8 @@ add_executable(net_fleet_sim net_fleet_sim.cpp)
 target_link_libraries(net_fleet_sim PRIVATE hobos::net CLI11::CLI11)
 target_include_directories(net_fleet_sim PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 hobos_warnings(net_fleet_sim)
+
+# net_codec_bench: HOBOSnet frame encoding and decoding speed and overhead.
+add_executable(net_codec_bench net_codec_bench.cpp)
+target_link_libraries(net_codec_bench PRIVATE hobos::net CLI11::CLI11)
+hobos_warnings(net_codec_bench)
