@@ -1,5 +1,7 @@
 #include "hobos/net/fleet_store.h"
 
+#include <algorithm>
+
 namespace hobos::net {
 
 bool FleetStore::add(FleetItem item) {
@@ -36,7 +38,24 @@ void FleetStore::applySummary(RobotId peer, const FleetSummary& summary) {
     knowledge.incarnation = summary.incarnation;
   }
   knowledge.held.insert(summary.held.begin(), summary.held.end());  // else knowledge only grows
+  for (const FleetItemKey& key : summary.held) knowledge.unconfirmed.erase(key);
   if (!summary.news_only) knowledge.summary_received = true;
+}
+
+std::size_t FleetStore::requeueUnconfirmed(RobotId peer, double now_s, double timeout_s) {
+  PeerKnowledge& knowledge = peers_[peer];
+  std::size_t due = 0;
+  for (auto it = knowledge.unconfirmed.begin(); it != knowledge.unconfirmed.end();) {
+    if (now_s - it->second < timeout_s) {
+      ++it;
+      continue;
+    }
+    knowledge.held.erase(it->first);
+    knowledge.cursor = std::min(knowledge.cursor, index_.at(it->first));
+    it = knowledge.unconfirmed.erase(it);
+    ++due;
+  }
+  return due;
 }
 
 bool FleetStore::summaryReceived(RobotId peer) const {

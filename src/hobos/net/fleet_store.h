@@ -33,7 +33,21 @@ class FleetStore {
   // What `peer` holds: an item it sent or was sent, or its summary (which also allows
   // sending it items: before its summary arrives nothing is sent to it). A summary of a new
   // incarnation of the peer replaces what was known of it.
-  void markHeldBy(RobotId peer, const FleetItemKey& key) { peers_[peer].held.insert(key); }
+  void markHeldBy(RobotId peer, const FleetItemKey& key) {
+    PeerKnowledge& knowledge = peers_[peer];
+    knowledge.held.insert(key);
+    knowledge.unconfirmed.erase(key);
+  }
+  // Sent to `peer` at now_s: held by it unless it does not confirm (its news or summary)
+  // within the timeout of requeueUnconfirmed (the frame was lost with the connection).
+  void markSent(RobotId peer, const FleetItemKey& key, double now_s) {
+    PeerKnowledge& knowledge = peers_[peer];
+    knowledge.held.insert(key);
+    knowledge.unconfirmed[key] = now_s;
+  }
+  // Items sent to `peer` before now_s - timeout_s and not confirmed become due again;
+  // returns how many.
+  std::size_t requeueUnconfirmed(RobotId peer, double now_s, double timeout_s);
   void applySummary(RobotId peer, const FleetSummary& summary);
   // Out of reach: its next summary is awaited before sending it more (knowledge is kept).
   void awaitSummary(RobotId peer) { peers_[peer].summary_received = false; }
@@ -48,6 +62,7 @@ class FleetStore {
     std::set<FleetItemKey> held;
     std::size_t cursor = 0;  // every item before it is held by the peer or may not travel
     std::size_t told = 0;    // the peer was told of every item before it
+    std::map<FleetItemKey, double> unconfirmed;  // sent to the peer, when
     bool summary_received = false;
     std::uint32_t incarnation = 0;
   };

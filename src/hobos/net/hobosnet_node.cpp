@@ -82,6 +82,7 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
       receiveDirected(sender, std::move(*directed), now_s, out);
     } else if (auto* item = std::get_if<FleetItem>(&message.body)) {
       fleet_.markHeldBy(sender, item->key);
+      fleet_confirmations_[sender].push_back(item->key);  // sent back at the next tick
       if (item->hops < std::numeric_limits<std::uint32_t>::max()) ++item->hops;  // this link
       const FleetItemKey key = item->key;
       std::vector<std::uint8_t> payload = item->payload;
@@ -350,6 +351,11 @@ void HobosNetNode::sendPositions(double now_s, Actions& out) {
 // News of the fleet items that came in since a peer in reach was last told: small, sent
 // before any item so that two peers rarely send this node the same item.
 void HobosNetNode::sendFleetNews(double now_s, Actions& out) {
+  for (auto& [peer, keys] : fleet_confirmations_) {  // confirmations to the senders
+    if (keys.empty() || !peers_.isConnected(peer, now_s)) continue;
+    sendTo(peer, FleetSummary{std::move(keys), false, config_.incarnation, true}, out);
+    keys.clear();
+  }
   for (const RobotId peer : peers_.connected(now_s)) {
     if (!fleet_.summaryReceived(peer)) continue;  // its full summary is still to come
     std::vector<FleetItemKey> news = fleet_.newsFor(peer, self_);
@@ -365,6 +371,9 @@ void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
   fleet_credit_bytes_ = std::min(fleet_credit_bytes_ + budget, budget);
   const std::vector<RobotId> connected = peers_.connected(now_s);
   if (connected.empty()) return;
+  for (const RobotId peer : connected)
+    stats_.fleet_items_resent +=
+        fleet_.requeueUnconfirmed(peer, now_s, config_.fleet_confirm_timeout_s);
   bool progress = true;
   while (fleet_credit_bytes_ > 0.0 && progress) {
     progress = false;
@@ -375,7 +384,7 @@ void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
       const FleetItemKey key = item->key;
       const std::size_t before = stats_.bytes_sent;
       sendTo(peer, *item, out);
-      fleet_.markHeldBy(peer, key);
+      fleet_.markSent(peer, key, now_s);
       ++stats_.fleet_items_sent;
       fleet_credit_bytes_ -= double(stats_.bytes_sent - before);
       progress = true;

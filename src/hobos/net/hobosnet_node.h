@@ -120,6 +120,7 @@ class HobosNetNode {
   std::map<RobotId, std::uint64_t> position_sent_;      // latest sequence sent to each peer
   std::map<RobotId, std::uint64_t> position_received_;  // latest sequence delivered per robot
   std::map<RobotId, double> summary_requested_s_;       // when each peer was last asked
+  std::map<RobotId, std::vector<FleetItemKey>> fleet_confirmations_;  // received, by sender
   double fleet_credit_bytes_ = 0.0;
   std::size_t fleet_round_robin_ = 0;
 };
