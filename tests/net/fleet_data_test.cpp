@@ -63,9 +63,10 @@ TEST(FleetDataTest, ItemsFlowAgainWhenOnlyOneSideSawTheConnectionExpire) {
   ASSERT_TRUE(net.node(1).peers().isConnected(1, 14.0));
   net.node(0).publishFleetItem(1, 1, {1});
   // Node 1 speaks again: node 0 sees a new contact, node 1 does not; their summaries still
-  // cross, so the item goes at once.
+  // cross, so the item goes at once (one tick to ask, one to send).
   net.route(1, net.node(1).broadcastState({}, 14.1), 14.1);
-  net.tick(14.25);
+  net.tick(14.25);  // node 1 asks for it ...
+  net.tick(14.5);   // ... and node 0 sends it
   EXPECT_EQ(countByKey(net.inbox(1).items), (std::map<FleetItemKey, int>{{{1, 1, 1}, 1}}));
 }
 
@@ -85,7 +86,8 @@ TEST(FleetDataTest, PeersInReachAreToldOfNewItemsSoTheyDoNotSendThemToo) {
 }
 
 TEST(FleetDataTest, ALostSummaryIsAskedForAgain) {
-  // Two nodes wired by hand: node 0's summaries to node 1 are lost when they first meet.
+  // Two nodes wired by hand: node 1's summaries to node 0 are lost when they first meet, so
+  // node 0 does not know node 1 holds an item.
   NetConfig config;
   HobosNetNode a(config, 1, testing::testAddress(0), testing::testKey());
   HobosNetNode b(config, 2, testing::testAddress(1), testing::testKey());
@@ -95,14 +97,14 @@ TEST(FleetDataTest, ALostSummaryIsAskedForAgain) {
     return send && std::holds_alternative<FleetSummary>(
                        decodeFrame(send->frame, testing::testKey(), 1 << 20).message->body);
   };
+  bool lose_summaries = true;
   std::vector<std::pair<HobosNetNode*, NetAction>> wire;
-  auto carry = [&](HobosNetNode& from, std::vector<NetAction> actions, double t,
-                   bool lose_summary) {
+  auto carry = [&](HobosNetNode& from, std::vector<NetAction> actions, double t) {
     for (auto& action : actions) wire.emplace_back(&from, std::move(action));
     while (!wire.empty()) {
       auto [sender, action] = std::move(wire.front());
       wire.erase(wire.begin());
-      if (lose_summary && sender == &a && isSummary(action)) continue;
+      if (lose_summaries && sender == &b && isSummary(action)) continue;
       HobosNetNode& to = sender == &a ? b : a;
       const std::vector<std::uint8_t>* frame = nullptr;
       if (const auto* send = std::get_if<SendFrame>(&action)) frame = &send->frame;
@@ -111,14 +113,20 @@ TEST(FleetDataTest, ALostSummaryIsAskedForAgain) {
       for (auto& next : to.receiveFrame(*frame, t)) wire.emplace_back(&to, std::move(next));
     }
   };
-  carry(a, a.tick(0.0), 0.0, true);  // discovery, acknowledgement, summaries (a's lost)
-  ASSERT_TRUE(b.peers().isConnected(1, 0.0));
-  for (double t = 0.5; t < 5.0; t += 0.5) carry(b, b.tick(t), t, false);
-  EXPECT_EQ(b.stats().fleet_items_sent, 0u);  // it waits for node 0's summary ...
-  carry(b, b.tick(5.0), 5.0, false);          // ... asks again after summary_retry_s ...
-  carry(b, b.tick(5.5), 5.5, false);
-  EXPECT_EQ(b.stats().fleet_items_sent, 1u);  // ... and sends
-  EXPECT_TRUE(a.fleet().holds({2, 5, 1}));
+  carry(a, a.tick(0.0), 0.0);  // discovery, acknowledgement, summaries (b's lost)
+  lose_summaries = false;
+  ASSERT_TRUE(a.peers().isConnected(2, 0.0));
+  for (double t = 0.5; t < 5.0; t += 0.5) {
+    carry(a, a.tick(t), t);
+    carry(b, b.tick(t), t);
+  }
+  EXPECT_FALSE(a.fleet().holds({2, 5, 1}));   // node 0 waits for node 1's summary ...
+  for (double t = 5.0; t <= 6.0; t += 0.5) {  // ... asks again after summary_retry_s ...
+    carry(a, a.tick(t), t);
+    carry(b, b.tick(t), t);
+  }
+  EXPECT_TRUE(a.fleet().holds({2, 5, 1}));  // ... asks for the item and gets it
+  EXPECT_EQ(b.stats().fleet_items_sent, 1u);
 }
 
 TEST(FleetDataTest, ARelayPassesItemsOnWhenOriginAndReceiverNeverMeet) {

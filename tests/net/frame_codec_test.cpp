@@ -42,7 +42,8 @@ std::vector<WireMessage> everyKindOfMessage() {
   all.push_back({5, DirectedMessage{{5, 2}, 3, 0, 30.0, Receipt{id}}});
   all.push_back({3, DirectedMessage{id, 5, 0, 30.0, AppPayload{{1, 2, 3, 0, 255}}}});
   all.push_back({3, FleetItem{{3, 17, 2}, 1, std::vector<std::uint8_t>(1000, 0x5A)}});
-  all.push_back({3, FleetSummary{{{3, 1, 1}, {3, 1, 2}, {4, 9, 1}}, true, 7, true}});
+  all.push_back({3, FleetSummary{{{3, 1, 1}, {3, 1, 2}, {4, 9, 1}}, true, 7, true, {{4, 9, 1}}}});
+  all.push_back({3, FleetRequest{{{3, 1, 1}, {4, 9, 1}}}});
   all.push_back({3, PositionUpdate{99, {9, 8, 7}}});
   return all;
 }

@@ -1,11 +1,14 @@
 #pragma once
 // Fleet data held by a node (paper 000, Sections IV-B and V-C: patch updates of the changed
-// voxels, exploration grid deltas), with per-peer knowledge of what each peer already holds,
-// so that no item is sent twice to a peer and an item still reaches robots that never meet
-// its origin (a relay passes it on, within the hop limit).
+// voxels, exploration grid deltas), with per-peer knowledge of what each peer holds. Items
+// move on request: a node learns from its peers' summaries and news which items they hold
+// and may pass on, asks one peer in reach for each item it lacks, and sends what it is asked
+// for. So no item crosses to a robot twice, even from two peers, and an item still reaches
+// robots that never meet its origin (a relay passes it on, within the hop limit).
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <set>
 #include <vector>
@@ -23,48 +26,54 @@ class FleetStore {
   bool add(FleetItem item);
   [[nodiscard]] bool holds(const FleetItemKey& key) const { return index_.contains(key); }
   [[nodiscard]] std::size_t size() const { return items_.size(); }
-  // Every key held; remembers that `peer` is told of all of them (for news()).
-  [[nodiscard]] FleetSummary summaryFor(RobotId peer);
-  // The keys this node came to hold since `peer` was last told (by summaryFor or news),
-  // other than its own items and those the peer holds: so that the peer does not send them
-  // here too.
-  [[nodiscard]] std::vector<FleetItemKey> newsFor(RobotId peer, RobotId self);
 
-  // What `peer` holds: an item it sent or was sent, or its summary (which also allows
-  // sending it items: before its summary arrives nothing is sent to it). A summary of a new
-  // incarnation of the peer replaces what was known of it.
-  void markHeldBy(RobotId peer, const FleetItemKey& key) {
-    PeerKnowledge& knowledge = peers_[peer];
-    knowledge.held.insert(key);
-    knowledge.unconfirmed.erase(key);
-  }
-  // Sent to `peer` at now_s: held by it unless it does not confirm (its news or summary)
-  // within the timeout of requeueUnconfirmed (the frame was lost with the connection).
-  void markSent(RobotId peer, const FleetItemKey& key, double now_s) {
-    PeerKnowledge& knowledge = peers_[peer];
-    knowledge.held.insert(key);
-    knowledge.unconfirmed[key] = now_s;
-  }
-  // Items sent to `peer` before now_s - timeout_s and not confirmed become due again;
-  // returns how many.
-  std::size_t requeueUnconfirmed(RobotId peer, double now_s, double timeout_s);
+  // ---- what this node tells its peers
+  // Every key held (those it may not pass on also listed as final); remembers that `peer`
+  // has been told of all of them.
+  [[nodiscard]] FleetSummary summaryFor(RobotId peer);
+  // The keys this node came to hold since `peer` was last told, except those it holds.
+  [[nodiscard]] FleetSummary newsFor(RobotId peer);
+
+  // ---- what peers hold and offer
+  // A peer's summary or news: what it holds, and the items it offers that this node lacks
+  // become wanted from it. Before a full summary arrives, nothing is asked of the peer. A
+  // summary of a new incarnation of the peer replaces what was known of it.
   void applySummary(RobotId peer, const FleetSummary& summary);
-  // Out of reach: its next summary is awaited before sending it more (knowledge is kept).
+  void markHeldBy(RobotId peer, const FleetItemKey& key) { peers_[peer].held.insert(key); }
+  // Out of reach: its next full summary is awaited (knowledge is kept).
   void awaitSummary(RobotId peer) { peers_[peer].summary_received = false; }
   [[nodiscard]] bool summaryReceived(RobotId peer) const;
+  // Something arrived from `peer`: its outstanding requests are making progress.
+  void heardFrom(RobotId peer, double now_s) { peers_[peer].last_item_s = now_s; }
 
-  // The oldest held item that `peer` lacks and that may cross one more link, or nullptr.
-  // The caller sends it and calls markHeldBy.
-  [[nodiscard]] const FleetItem* nextFor(RobotId peer);
+  // ---- requests this node makes
+  // For each peer in reach, the wanted keys to ask it for now: those never asked for, and
+  // those asked of a peer now out of reach or that sent nothing for timeout_s. The versions
+  // of one item go to one peer. The keys are marked as asked.
+  [[nodiscard]] std::map<RobotId, std::vector<FleetItemKey>> takeRequests(
+      const std::vector<RobotId>& connected, double now_s, double timeout_s);
+  [[nodiscard]] std::size_t wanted() const { return wanted_.size(); }
+
+  // ---- requests peers make of this node
+  void addRequests(RobotId peer, const std::vector<FleetItemKey>& keys);
+  // The next item `peer` asked for that this node holds and may pass on, or nullptr. The
+  // caller sends it.
+  [[nodiscard]] const FleetItem* nextRequestedBy(RobotId peer);
 
  private:
   struct PeerKnowledge {
     std::set<FleetItemKey> held;
-    std::size_t cursor = 0;  // every item before it is held by the peer or may not travel
-    std::size_t told = 0;    // the peer was told of every item before it
-    std::map<FleetItemKey, double> unconfirmed;  // sent to the peer, when
+    std::size_t told = 0;  // the peer was told of every item before it
     bool summary_received = false;
     std::uint32_t incarnation = 0;
+    double last_item_s = -1e300;
+    std::deque<FleetItemKey> requested;  // what it asked this node for, in order
+    std::set<FleetItemKey> requested_set;
+  };
+  struct Wanted {
+    std::set<RobotId> sources;  // peers that offered it
+    RobotId asked = 0;          // the peer it was asked of (0: none yet)
+    double asked_s = -1e300;
   };
   [[nodiscard]] bool mayTravel(const FleetItem& item) const {
     return max_hops_ == 0 || item.hops < max_hops_;
@@ -74,6 +83,7 @@ class FleetStore {
   std::vector<FleetItem> items_;  // in the order they were added: versions of an item in order
   std::map<FleetItemKey, std::size_t> index_;
   std::map<RobotId, PeerKnowledge> peers_;
+  std::map<FleetItemKey, Wanted> wanted_;
 };
 
 }  // namespace hobos::net

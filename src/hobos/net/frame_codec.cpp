@@ -93,6 +93,10 @@ wire::Envelope toProto(const WireMessage& message) {
           p->set_reply_requested(body.reply_requested);
           p->set_incarnation(body.incarnation);
           p->set_news_only(body.news_only);
+          for (const FleetItemKey& key : body.final_hop) toProto(key, p->add_final_hop());
+        } else if constexpr (std::is_same_v<T, FleetRequest>) {
+          auto* p = e.mutable_fleet_request();
+          for (const FleetItemKey& key : body.keys) toProto(key, p->add_keys());
         } else if constexpr (std::is_same_v<T, PositionUpdate>) {
           auto* p = e.mutable_position();
           p->set_sequence(body.sequence);
@@ -179,7 +183,14 @@ std::optional<WireBody> fromProtoBody(const wire::Envelope& e) {
       summary.reply_requested = e.fleet_summary().reply_requested();
       summary.incarnation = e.fleet_summary().incarnation();
       summary.news_only = e.fleet_summary().news_only();
+      for (const auto& key : e.fleet_summary().final_hop())
+        summary.final_hop.push_back(fromProto(key));
       return summary;
+    }
+    case wire::Envelope::kFleetRequest: {
+      FleetRequest request;
+      for (const auto& key : e.fleet_request().keys()) request.keys.push_back(fromProto(key));
+      return request;
     }
     case wire::Envelope::kPosition:
       return PositionUpdate{e.position().sequence(), bytesOf(e.position().payload())};

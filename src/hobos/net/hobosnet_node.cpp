@@ -82,20 +82,22 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
       receiveDirected(sender, std::move(*directed), now_s, out);
     } else if (auto* item = std::get_if<FleetItem>(&message.body)) {
       fleet_.markHeldBy(sender, item->key);
-      fleet_confirmations_[sender].push_back(item->key);  // sent back at the next tick
+      fleet_.heardFrom(sender, now_s);
       if (item->hops < std::numeric_limits<std::uint32_t>::max()) ++item->hops;  // this link
       const FleetItemKey key = item->key;
       std::vector<std::uint8_t> payload = item->payload;
       if (key.origin != self_ && fleet_.add(std::move(*item))) {
         ++stats_.fleet_items_received;
         out.push_back(DeliverFleetItem{key, std::move(payload)});
-        sendFleetNews(now_s, out);  // at once: the other peers in reach may be about to send it
+        sendFleetNews(now_s, out);  // at once: the peers in reach may ask this node for it
       } else {
         ++stats_.fleet_duplicates;
       }
     } else if (const auto* summary = std::get_if<FleetSummary>(&message.body)) {
       fleet_.applySummary(sender, *summary);
       if (summary->reply_requested) sendSummary(sender, false, out);
+    } else if (const auto* request = std::get_if<FleetRequest>(&message.body)) {
+      fleet_.addRequests(sender, request->keys);
     } else if (auto* position = std::get_if<PositionUpdate>(&message.body)) {
       std::uint64_t& latest = position_received_[sender];
       if (position->sequence > latest) {  // latest wins
@@ -128,6 +130,7 @@ std::vector<NetAction> HobosNetNode::tick(double now_s) {
   // the budget, so that large items never delay positions.
   sendPositions(now_s, out);
   sendFleetNews(now_s, out);
+  sendFleetRequests(now_s, out);
   sendFleetItems(now_s, out);
   return out;
 }
@@ -351,40 +354,41 @@ void HobosNetNode::sendPositions(double now_s, Actions& out) {
 // News of the fleet items that came in since a peer in reach was last told: small, sent
 // before any item so that two peers rarely send this node the same item.
 void HobosNetNode::sendFleetNews(double now_s, Actions& out) {
-  for (auto& [peer, keys] : fleet_confirmations_) {  // confirmations to the senders
-    if (keys.empty() || !peers_.isConnected(peer, now_s)) continue;
-    sendTo(peer, FleetSummary{std::move(keys), false, config_.incarnation, true}, out);
-    keys.clear();
-  }
   for (const RobotId peer : peers_.connected(now_s)) {
     if (!fleet_.summaryReceived(peer)) continue;  // its full summary is still to come
-    std::vector<FleetItemKey> news = fleet_.newsFor(peer, self_);
-    if (news.empty()) continue;
-    sendTo(peer, FleetSummary{std::move(news), false, config_.incarnation, true}, out);
+    FleetSummary news = fleet_.newsFor(peer);
+    if (news.held.empty()) continue;
+    news.incarnation = config_.incarnation;
+    sendTo(peer, news, out);
   }
 }
 
-// Fleet items, round robin over the peers in reach, while the tick's budget lasts; the
+// Asks the peers in reach for the items they offered and this node lacks, each item of one
+// peer only, again of another when the one asked went out of reach or silent.
+void HobosNetNode::sendFleetRequests(double now_s, Actions& out) {
+  for (auto& [peer, keys] :
+       fleet_.takeRequests(peers_.connected(now_s), now_s, config_.fleet_request_timeout_s)) {
+    stats_.fleet_items_requested += keys.size();
+    sendTo(peer, FleetRequest{std::move(keys)}, out);
+  }
+}
+
+// Requested fleet items, round robin over the peers in reach, while the tick's budget lasts; the
 // excess of an item larger than what is left is taken from the next ticks.
 void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
   const double budget = double(config_.tick_budget_bytes);
   fleet_credit_bytes_ = std::min(fleet_credit_bytes_ + budget, budget);
   const std::vector<RobotId> connected = peers_.connected(now_s);
   if (connected.empty()) return;
-  for (const RobotId peer : connected)
-    stats_.fleet_items_resent +=
-        fleet_.requeueUnconfirmed(peer, now_s, config_.fleet_confirm_timeout_s);
   bool progress = true;
   while (fleet_credit_bytes_ > 0.0 && progress) {
     progress = false;
     for (std::size_t n = 0; n < connected.size() && fleet_credit_bytes_ > 0.0; ++n) {
       const RobotId peer = connected[fleet_round_robin_++ % connected.size()];
-      const FleetItem* item = fleet_.nextFor(peer);
+      const FleetItem* item = fleet_.nextRequestedBy(peer);
       if (item == nullptr) continue;
-      const FleetItemKey key = item->key;
       const std::size_t before = stats_.bytes_sent;
       sendTo(peer, *item, out);
-      fleet_.markSent(peer, key, now_s);
       ++stats_.fleet_items_sent;
       fleet_credit_bytes_ -= double(stats_.bytes_sent - before);
       progress = true;

@@ -90,6 +90,7 @@ class HobosNetNode {
   void discoveryTurn(double now_s, Actions& out);
   void sendPositions(double now_s, Actions& out);
   void sendFleetNews(double now_s, Actions& out);
+  void sendFleetRequests(double now_s, Actions& out);
   void sendFleetItems(double now_s, Actions& out);
   void receiveDirected(RobotId sender, DirectedMessage message, double now_s, Actions& out);
   void handleForMe(const DirectedMessage& message, double now_s, Actions& out);
@@ -120,7 +121,6 @@ class HobosNetNode {
   std::map<RobotId, std::uint64_t> position_sent_;      // latest sequence sent to each peer
   std::map<RobotId, std::uint64_t> position_received_;  // latest sequence delivered per robot
   std::map<RobotId, double> summary_requested_s_;       // when each peer was last asked
-  std::map<RobotId, std::vector<FleetItemKey>> fleet_confirmations_;  // received, by sender
   double fleet_credit_bytes_ = 0.0;
   std::size_t fleet_round_robin_ = 0;
 };

@@ -22,8 +22,8 @@ bool NetConfig::isValid(std::string* error) const {
   if (fleet_max_hops == 1)
     return fail(error, "fleet_max_hops must be 0 (unlimited) or >= 2 (1 would forward nothing)");
   if (!positiveFinite(summary_retry_s)) return fail(error, "summary_retry_s must be > 0");
-  if (!positiveFinite(fleet_confirm_timeout_s))
-    return fail(error, "fleet_confirm_timeout_s must be > 0");
+  if (!positiveFinite(fleet_request_timeout_s))
+    return fail(error, "fleet_request_timeout_s must be > 0");
   if (tick_budget_bytes == 0) return fail(error, "tick_budget_bytes must be > 0");
   if (max_frame_bytes < 64) return fail(error, "max_frame_bytes must be >= 64");
   if (max_frame_bytes > 0xFFFFFFFFu) return fail(error, "max_frame_bytes must fit 32 bits");

@@ -27,9 +27,9 @@ struct NetConfig {
   // A connected peer whose summary of fleet data has not arrived (a frame lost when a
   // connection broke) is asked again after this long; nothing is sent it until then.
   double summary_retry_s = 5.0;
-  // A fleet item sent to a peer that has not confirmed it after this long (the frame was
-  // lost with the connection) is sent again.
-  double fleet_confirm_timeout_s = 5.0;
+  // A fleet item asked of a peer that sent nothing for this long (the frame was lost with
+  // the connection, or the peer went out of reach) is asked again, of another peer if any.
+  double fleet_request_timeout_s = 5.0;
   // Bytes a node may send per tick for fleet items, after positions and control messages; a
   // larger item still goes out alone and its excess is taken from the next ticks.
   std::size_t tick_budget_bytes = 256 * 1024;

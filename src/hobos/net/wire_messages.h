@@ -108,9 +108,15 @@ struct FleetItem {
 struct FleetSummary {
   std::vector<FleetItemKey> held;
   bool reply_requested = false;
-  std::uint32_t incarnation = 0;  // of the sender: a new one holds only what it lists
-  bool news_only = false;         // only the keys the sender came to hold since the last
+  std::uint32_t incarnation = 0;        // of the sender: a new one holds only what it lists
+  bool news_only = false;               // only the keys the sender came to hold since the last
+  std::vector<FleetItemKey> final_hop;  // held keys the sender may not pass on (hop limit)
   friend bool operator==(const FleetSummary&, const FleetSummary&) = default;
+};
+// The items a node asks one peer for (it lacks them, the peer offered them).
+struct FleetRequest {
+  std::vector<FleetItemKey> keys;
+  friend bool operator==(const FleetRequest&, const FleetRequest&) = default;
 };
 // A robot's latest position (latest wins, never queued): the sequence orders them.
 struct PositionUpdate {
@@ -119,8 +125,8 @@ struct PositionUpdate {
   friend bool operator==(const PositionUpdate&, const PositionUpdate&) = default;
 };
 
-using WireBody =
-    std::variant<Discovery, DiscoveryAck, DirectedMessage, FleetItem, FleetSummary, PositionUpdate>;
+using WireBody = std::variant<Discovery, DiscoveryAck, DirectedMessage, FleetItem, FleetSummary,
+                              PositionUpdate, FleetRequest>;
 
 struct WireMessage {
   RobotId sender = 0;
