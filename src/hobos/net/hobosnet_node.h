@@ -47,8 +47,8 @@ class HobosNetNode {
   // previous one still waiting for each is superseded).
   [[nodiscard]] std::vector<NetAction> broadcastState(const RobotState& state, double now_s);
 
-  // Fleet data of this robot, sent at ticks to every peer that lacks it. False if this
-  // (item, version) was published before.
+  // Fleet data of this robot, offered to every peer in reach and sent to those that ask for
+  // it (within the tick budget). False if this (item, version) was published before.
   bool publishFleetItem(std::uint32_t item, std::uint32_t version,
                         std::vector<std::uint8_t> payload);
   // This robot's latest position, sent at the next tick to connected peers; never queued.
