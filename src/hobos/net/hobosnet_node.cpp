@@ -209,8 +209,8 @@ void HobosNetNode::onContact(RobotId peer, const std::optional<NetAddress>& addr
                              Actions& out) {
   if (!peers_.recordContact(peer, address, now_s)) return;
   queue_may_move_ = true;
-  // Just came into reach: tell it what fleet data this node holds, so that it sends only
-  // what is missing; it does the same.
+  // Just came into reach: tell it what fleet data this node holds, so that it can ask for
+  // what it lacks; it does the same.
   sendSummary(peer, true, out);
   handAwaitingTo(peer, now_s, out);
 }
