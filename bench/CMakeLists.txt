@@ -82,3 +82,9 @@ hobos_warnings(net_fleet_sim)
 add_executable(net_codec_bench net_codec_bench.cpp)
 target_link_libraries(net_codec_bench PRIVATE hobos::net CLI11::CLI11)
 hobos_warnings(net_codec_bench)
+
+# net_loopback_bench: HOBOSnet on loopback sockets, many nodes in one process: delivery,
+# latency, traffic, memory.
+add_executable(net_loopback_bench net_loopback_bench.cpp)
+target_link_libraries(net_loopback_bench PRIVATE hobos::net_transport CLI11::CLI11)
+hobos_warnings(net_loopback_bench)
