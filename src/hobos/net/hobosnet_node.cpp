@@ -96,8 +96,10 @@ std::vector<NetAction> HobosNetNode::receiveFrame(std::span<const std::uint8_t> 
     } else if (const auto* summary = std::get_if<FleetSummary>(&message.body)) {
       fleet_.applySummary(sender, *summary);
       if (summary->reply_requested) sendSummary(sender, false, out);
+      sendFleetRequests(now_s, out);  // at once, not at the next tick
     } else if (const auto* request = std::get_if<FleetRequest>(&message.body)) {
       fleet_.addRequests(sender, request->keys);
+      sendFleetItems(now_s, out);  // with what is left of this tick's budget
     } else if (auto* position = std::get_if<PositionUpdate>(&message.body)) {
       std::uint64_t& latest = position_received_[sender];
       if (position->sequence > latest) {  // latest wins
@@ -131,6 +133,8 @@ std::vector<NetAction> HobosNetNode::tick(double now_s) {
   sendPositions(now_s, out);
   sendFleetNews(now_s, out);
   sendFleetRequests(now_s, out);
+  const double budget = double(config_.tick_budget_bytes);
+  fleet_credit_bytes_ = std::min(fleet_credit_bytes_ + budget, budget);
   sendFleetItems(now_s, out);
   return out;
 }
@@ -373,11 +377,10 @@ void HobosNetNode::sendFleetRequests(double now_s, Actions& out) {
   }
 }
 
-// Requested fleet items, round robin over the peers in reach, while the tick's budget lasts; the
-// excess of an item larger than what is left is taken from the next ticks.
+// Requested fleet items, round robin over the peers in reach, while the tick's budget lasts
+// (refilled at each tick); the excess of an item larger than what is left is taken from the
+// next ticks.
 void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
-  const double budget = double(config_.tick_budget_bytes);
-  fleet_credit_bytes_ = std::min(fleet_credit_bytes_ + budget, budget);
   const std::vector<RobotId> connected = peers_.connected(now_s);
   if (connected.empty()) return;
   bool progress = true;
