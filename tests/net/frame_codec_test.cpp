@@ -136,6 +136,9 @@ TEST(FrameCodecTest, AuthenticatedGarbageIsDropped) {
   const WireMessage nan{
       3, DirectedMessage{{3, 1}, 5, 0, 30.0, GeneralInfo{Vec3d(std::nan(""), 0, 0), 0, 0, 1.0}}};
   EXPECT_EQ(decodeFrame(encodeFrame(nan, testKey()), testKey(), 1 << 20).drop, FrameDrop::kGarbage);
+  const WireMessage bad_host{3, Discovery{{"10.0.0.3\n\xff", 47471}}};
+  EXPECT_EQ(decodeFrame(encodeFrame(bad_host, testKey()), testKey(), 1 << 20).drop,
+            FrameDrop::kGarbage);
   const WireMessage no_address{3, Discovery{{"", 0}}};
   EXPECT_EQ(decodeFrame(encodeFrame(no_address, testKey()), testKey(), 1 << 20).drop,
             FrameDrop::kGarbage);

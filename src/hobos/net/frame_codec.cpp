@@ -110,7 +110,10 @@ wire::Envelope toProto(const WireMessage& message) {
 // ---- protobuf -> plain data; nullopt for anything a peer cannot have meant ----
 
 std::optional<NetAddress> fromProto(const wire::Address& a) {
-  if (a.host().empty() || a.port() == 0 || a.port() > 0xFFFF) return std::nullopt;
+  if (a.host().empty() || a.host().size() > 255 || a.port() == 0 || a.port() > 0xFFFF)
+    return std::nullopt;
+  for (const char c : a.host())  // a host name or an IP address: printable ASCII
+    if (c <= ' ' || c > '~') return std::nullopt;
   return NetAddress{a.host(), static_cast<std::uint16_t>(a.port())};
 }
 std::optional<Vec3d> fromProto(const wire::Vector3& v) {
