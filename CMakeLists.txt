@@ -13,7 +13,12 @@ endif()
 
 option(HOBOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HOBOS_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(HOBOS_FUZZ "Build the libFuzzer targets (Clang only; tests/fuzz/)" OFF)
 option(HOBOS_TSAN "Build with ThreadSanitizer (-fsanitize=thread)" OFF)
+if(HOBOS_FUZZ)  # coverage for libFuzzer and sanitizers in every target; the fuzzers link libFuzzer
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(HOBOS_TSAN)
   add_compile_options(-fsanitize=thread)
   add_link_options(-fsanitize=thread)
@@ -35,6 +40,11 @@ find_package(nanoflann REQUIRED)  # k-d trees for ICP (align layer, private)
 list(GET OMPL_LIBRARIES 0 HOBOS_OMPL_LIBRARY)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# HOBOSnet (net layer): protobuf messages in frames authenticated with libsodium.
+find_package(Protobuf REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(Boost 1.74 REQUIRED)  # Asio, for HOBOSnet's socket transport
+find_package(Threads REQUIRED)
 
 # Warnings for our own targets only.
 function(hobos_warnings target)

@@ -70,3 +70,21 @@ if(Open3D_FOUND AND OpenMP_CXX_FOUND)
 else()
   message(STATUS "icp_bench: Open3D (or OpenMP) not found, building the HOBOS-only variant")
 endif()
+
+# net_fleet_sim: HOBOSnet in a sparse mobile fleet on a fake clock (in-process network of the
+# net tests): delivery of fleet items, latency and traffic, two-hop (paper) against epidemic.
+add_executable(net_fleet_sim net_fleet_sim.cpp)
+target_link_libraries(net_fleet_sim PRIVATE hobos::net CLI11::CLI11)
+target_include_directories(net_fleet_sim PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+hobos_warnings(net_fleet_sim)
+
+# net_codec_bench: HOBOSnet frame encoding and decoding speed and overhead.
+add_executable(net_codec_bench net_codec_bench.cpp)
+target_link_libraries(net_codec_bench PRIVATE hobos::net CLI11::CLI11)
+hobos_warnings(net_codec_bench)
+
+# net_loopback_bench: HOBOSnet on loopback sockets, many nodes in one process: delivery,
+# latency, traffic, memory.
+add_executable(net_loopback_bench net_loopback_bench.cpp)
+target_link_libraries(net_loopback_bench PRIVATE hobos::net_transport CLI11::CLI11)
+hobos_warnings(net_loopback_bench)

@@ -2,11 +2,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per layer folder, from every .cpp in it.
-foreach(layer core tsdf manifold align query plan explore agent io sim mission)
+foreach(layer core tsdf manifold align query plan explore agent io sim mission net)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
-    target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
+    if(layer STREQUAL "net")  # net is usable without mapping: its tests link only it
+      target_link_libraries(test_${layer} PRIVATE hobos::net_transport GTest::gtest_main)
+    else()
+      target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
+    endif()
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     hobos_warnings(test_${layer})
     # Named <layer>.<Suite>.<Test>, so that `ctest -R <layer>` runs one layer's tests.
@@ -17,4 +21,16 @@ endforeach()
 # The sensor tests count SIFT keypoints in simulated colour images.
 if(TARGET test_sim)
   target_link_libraries(test_sim PRIVATE opencv_features2d)
+endif()
+
+# libFuzzer targets (HOBOS_FUZZ=ON with Clang): fuzz_frame_decoder for HOBOSnet's frames.
+if(HOBOS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HOBOS_FUZZ needs Clang (-fsanitize=fuzzer)")
+  endif()
+  add_executable(fuzz_frame_decoder fuzz/frame_decoder_fuzzer.cpp)
+  target_link_libraries(fuzz_frame_decoder PRIVATE hobos::net)
+  target_compile_options(fuzz_frame_decoder PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_frame_decoder PRIVATE -fsanitize=fuzzer,address,undefined)
+  hobos_warnings(fuzz_frame_decoder)
 endif()
