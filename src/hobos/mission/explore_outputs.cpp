@@ -30,21 +30,10 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
-    nlohmann::json alignment = nullptr;
-    if (config.agent.align_patches) {
-      io::writeTumTrajectory(robot_dir / "trajectory_corrected.tum",
-                             timedPoses(run.corrected_trajectory));
-      writeAlignmentsCsv(robot_dir / "alignments.csv", run.alignments);
-      const AlignmentSummary a = summarizeAlignments(run.alignments);
-      alignment = {{"patches", a.patches},
-                   {"corrected", a.corrected},
-                   {"fused", a.fused},
-                   {"no_reference", a.no_reference},
-                   {"icp_failed", a.icp_failed},
-                   {"rejected", a.rejected},
-                   {"median_time_s", a.median_time_s},
-                   {"max_time_s", a.max_time_s}};
-    }
+    const nlohmann::json alignment =
+        config.agent.align_patches
+            ? writeAlignmentOutputs(robot_dir, run.alignments, run.corrected_trajectory)
+            : nlohmann::json(nullptr);
     const auto [median, max] = medianAndMax(run.nbv_times_s);
     all_nbv.insert(all_nbv.end(), run.nbv_times_s.begin(), run.nbv_times_s.end());
     robots.push_back({{"name", run.name},

@@ -19,8 +19,7 @@ nlohmann::json toJson(const MapAccuracy& a) {
           {"completeness", a.completeness}};
 }
 
-}  // namespace
-
+// One line per patch: what Algorithm 1 did with it.
 void writeAlignmentsCsv(const std::filesystem::path& path,
                         const std::vector<align::AlignmentRecord>& records) {
   io::writeFileAtomically(path, [&](std::ostream& out) {
@@ -42,6 +41,24 @@ void writeAlignmentsCsv(const std::filesystem::path& path,
   });
 }
 
+}  // namespace
+
+nlohmann::json writeAlignmentOutputs(const std::filesystem::path& robot_dir,
+                                     const std::vector<align::AlignmentRecord>& records,
+                                     const std::vector<StampedPose>& corrected_trajectory) {
+  io::writeTumTrajectory(robot_dir / "trajectory_corrected.tum", timedPoses(corrected_trajectory));
+  writeAlignmentsCsv(robot_dir / "alignments.csv", records);
+  const AlignmentSummary a = summarizeAlignments(records);
+  return {{"patches", a.patches},
+          {"corrected", a.corrected},
+          {"fused", a.fused},
+          {"no_reference", a.no_reference},
+          {"icp_failed", a.icp_failed},
+          {"rejected", a.rejected},
+          {"median_time_s", a.median_time_s},
+          {"max_time_s", a.max_time_s}};
+}
+
 void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
                      const SimMissionConfig& config) {
   namespace fs = std::filesystem;
@@ -56,21 +73,9 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
                            timedPoses(run.estimated_trajectory));
     nlohmann::json alignment = nullptr;
     if (config.align_patches) {
-      io::writeTumTrajectory(robot_dir / "trajectory_corrected.tum",
-                             timedPoses(run.corrected_trajectory));
-      writeAlignmentsCsv(robot_dir / "alignments.csv", run.alignments);
-      const AlignmentSummary a = summarizeAlignments(run.alignments);
-      alignment = {
-          {"patches", a.patches},
-          {"corrected", a.corrected},
-          {"fused", a.fused},
-          {"no_reference", a.no_reference},
-          {"icp_failed", a.icp_failed},
-          {"rejected", a.rejected},
-          {"median_time_s", a.median_time_s},
-          {"max_time_s", a.max_time_s},
-          {"corrected_trajectory",
-           {{"rmse_m", run.corrected.rmse_m}, {"final_error_m", run.corrected.final_error_m}}}};
+      alignment = writeAlignmentOutputs(robot_dir, run.alignments, run.corrected_trajectory);
+      alignment["corrected_trajectory"] = {{"rmse_m", run.corrected.rmse_m},
+                                           {"final_error_m", run.corrected.final_error_m}};
     }
     robots.push_back({{"name", run.name},
                       {"alignment", alignment},

@@ -3,14 +3,17 @@
 // images as PNG, trajectories (true and estimated) in TUM format, and metrics.json.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "hobos/mission/sim_mission.h"
 
 namespace hobos::mission {
 
-// One line per patch: what Algorithm 1 did with it (alignments.csv).
-void writeAlignmentsCsv(const std::filesystem::path& path,
-                        const std::vector<align::AlignmentRecord>& records);
+// A robot's alignment outputs in its folder: trajectory_corrected.tum, alignments.csv (one
+// line per patch: what Algorithm 1 did with it); returns the summary for metrics.json.
+nlohmann::json writeAlignmentOutputs(const std::filesystem::path& robot_dir,
+                                     const std::vector<align::AlignmentRecord>& records,
+                                     const std::vector<StampedPose>& corrected_trajectory);
 
 void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
                      const SimMissionConfig& config);
