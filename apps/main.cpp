@@ -447,6 +447,7 @@ struct BenchAlignOptions {
   bool own_frames = false;
   bool target_all = false;
   double capture_m = 0.5;
+  double min_fitness = 0.4;
   fs::path out = "hobos-bench-align";
 };
 
@@ -485,6 +486,10 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
   cmd->add_option("--capture", o.capture_m, "ICP's first correspondence distance, metres")
       ->check(CLI::Range(0.1, 5.0))
       ->capture_default_str();
+  cmd->add_option("--min-fitness", o.min_fitness,
+                  "Share of the candidate's samples ICP must find on the reference")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_option("--mode", o.mode, "Alignment beside mapping (background) or inline (sync)")
       ->check(CLI::IsMember({"background", "sync"}))
       ->capture_default_str();
@@ -508,6 +513,7 @@ int runBenchAlign(const BenchAlignOptions& o) {
       o.mode == "sync" ? align::AlignMode::kSynchronous : align::AlignMode::kBackground;
   config.mission.alignment.target_all_overlapping = o.target_all;
   config.mission.alignment.icp.max_correspondence_m = o.capture_m;
+  config.mission.alignment.icp.min_fitness = o.min_fitness;
   config.mission.alignment.target_margin_m = o.capture_m;
   config.mission.alignment.icp.max_translation_m = std::max(1.0, 1.5 * o.capture_m);
   config.mission.saved_frames.clear();
