@@ -34,6 +34,10 @@ double blocksInside(const manifold::Patch& source, const manifold::Patch& target
   return double(inside) / double(source.tsdf.numBlocks());
 }
 
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // The nearest rigid transform: products of many corrections drift away from orthonormal
 // (each product roughly triples the error of its factors) unless they are projected back.
 Transform rigidified(const Transform& T) {
@@ -103,6 +107,7 @@ AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& k
   manifold::Patch* candidate = map.privateMap().find(key);
   if (candidate == nullptr || candidate->active)
     throw std::invalid_argument("patch alignment: the candidate is not a terminated own patch");
+  const auto start = std::chrono::steady_clock::now();
   AlignmentJob job;
   job.candidate_key = key;
   job.T_world_patch_before = candidate->T_world_patch;
@@ -127,6 +132,7 @@ AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& k
     job.reference_patch = std::make_unique<manifold::Patch>(*reference);
     job.reference_generation = reference->tsdf.generation();
   }
+  job.prepare_time_s = secondsSince(start);
   return job;
 }
 
@@ -186,12 +192,13 @@ AlignmentResult PatchAligner::compute(AlignmentJob job) const {
       }
     }
   }
-  record.compute_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record.compute_time_s = secondsSince(start);
+  record.map_thread_time_s = job.prepare_time_s;
   return result;
 }
 
 AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult result) {
+  const auto start = std::chrono::steady_clock::now();
   AlignmentRecord& record = result.record;
   manifold::Patch* candidate = map.privateMap().find(record.candidate);
   if (candidate == nullptr) return record;  // deleted meanwhile
@@ -215,6 +222,7 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
     }
   }
   record.T_corr = T_corr_;
+  record.map_thread_time_s += secondsSince(start);
   return record;
 }
 

@@ -85,7 +85,10 @@ struct AlignmentRecord {
   Transform T_correction = Transform::Identity();          // T_W<-W' of ICP (identity if none)
   Transform T_corr = Transform::Identity();                // the accumulated correction after it
   FusionStats fusion;
-  double compute_time_s = 0.0;  // sampling, ICP and fusion (wall clock, for benchmarks)
+  // Wall clock, for benchmarks: on the worker (sampling, ICP and fusion), and on the map's
+  // thread (prepare: pre-correction, reference search and the copies; apply).
+  double compute_time_s = 0.0;
+  double map_thread_time_s = 0.0;
 };
 
 // The copies one alignment works on (made by prepare()).
@@ -96,6 +99,7 @@ struct AlignmentJob {
   std::optional<ReferenceMatch> reference;
   std::unique_ptr<manifold::Patch> reference_patch;
   std::uint64_t reference_generation = 0;  // of the original, to detect a change meanwhile
+  double prepare_time_s = 0.0;
   // With target_all_overlapping: the other overlapping patches, cropped to the candidate's box.
   std::vector<std::unique_ptr<manifold::Patch>> context;
 };

@@ -88,21 +88,22 @@ std::string alignTableMarkdown(const std::vector<AlignRunSummary>& runs) {
   std::string out =
       "| seed | length (m) | end drift odometry (m) | end drift corrected (m) | map mean error "
       "odometry (m) | map mean error aligned (m) | patches aligned / corrected / fused / no "
-      "reference / ICP failed / rejected | time per patch median / max (s) |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "reference / ICP failed / rejected | time per patch median / max (s) | map thread per patch "
+      "median / max (s) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   char line[768];
   std::vector<double> drift_before, drift_after, error_before, error_after, times;
   for (const AlignRunSummary& r : runs) {
     const AlignmentSummary& a = r.alignment;
-    std::snprintf(line, sizeof(line),
-                  "| %llu | %s | %s | %s | %.4f | %.4f | %zu / %zu / %zu / %zu / %zu / %zu | "
-                  "%.3f / %.3f |\n",
-                  static_cast<unsigned long long>(r.seed),
-                  perRobot(r.odometry, length, "%.1f").c_str(),
-                  perRobot(r.odometry, finalError, "%.3f").c_str(),
-                  perRobot(r.corrected, finalError, "%.3f").c_str(), r.map_odometry.mean_error_m,
-                  r.map_aligned.mean_error_m, a.patches, a.corrected, a.fused, a.no_reference,
-                  a.icp_failed, a.rejected, a.median_time_s, a.max_time_s);
+    std::snprintf(
+        line, sizeof(line),
+        "| %llu | %s | %s | %s | %.4f | %.4f | %zu / %zu / %zu / %zu / %zu / %zu | "
+        "%.3f / %.3f | %.4f / %.4f |\n",
+        static_cast<unsigned long long>(r.seed), perRobot(r.odometry, length, "%.1f").c_str(),
+        perRobot(r.odometry, finalError, "%.3f").c_str(),
+        perRobot(r.corrected, finalError, "%.3f").c_str(), r.map_odometry.mean_error_m,
+        r.map_aligned.mean_error_m, a.patches, a.corrected, a.fused, a.no_reference, a.icp_failed,
+        a.rejected, a.median_time_s, a.max_time_s, a.median_map_thread_s, a.max_map_thread_s);
     out += line;
     for (const TrajectoryError& e : r.odometry) drift_before.push_back(e.final_error_m);
     for (const TrajectoryError& e : r.corrected) drift_after.push_back(e.final_error_m);
@@ -110,7 +111,7 @@ std::string alignTableMarkdown(const std::vector<AlignRunSummary>& runs) {
     error_after.push_back(r.map_aligned.mean_error_m);
     times.push_back(a.median_time_s);
   }
-  std::snprintf(line, sizeof(line), "| median | | %.3f | %.3f | %.4f | %.4f | | %.3f |\n",
+  std::snprintf(line, sizeof(line), "| median | | %.3f | %.3f | %.4f | %.4f | | %.3f | |\n",
                 median(drift_before), median(drift_after), median(error_before),
                 median(error_after), median(times));
   out += line;
@@ -122,22 +123,24 @@ std::string alignRunsCsv(const std::vector<AlignRunSummary>& runs) {
       "seed,robot,length_m,colocalized_at_s,drift_odometry_m,drift_corrected_m,rmse_odometry_m,"
       "rmse_corrected_m,map_error_odometry_m,map_error_aligned_m,completeness_odometry,"
       "completeness_aligned,patches_odometry,patches_aligned,aligned,corrected,fused,"
-      "no_reference,icp_failed,rejected,time_median_s,time_max_s,wall_odometry_s,"
+      "no_reference,icp_failed,rejected,time_median_s,time_max_s,map_thread_median_s,"
+      "map_thread_max_s,wall_odometry_s,"
       "wall_aligned_s\n";
   char line[768];
   for (const AlignRunSummary& r : runs) {
     const AlignmentSummary& a = r.alignment;
     for (std::size_t i = 0; i < r.odometry.size() && i < r.corrected.size(); ++i) {
-      std::snprintf(
-          line, sizeof(line),
-          "%llu,%zu,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%zu,%zu,%zu,%zu,"
-          "%zu,%zu,%zu,%zu,%.4f,%.4f,%.1f,%.1f\n",
-          static_cast<unsigned long long>(r.seed), i, r.odometry[i].length_m, r.colocalized_at_s[i],
-          r.odometry[i].final_error_m, r.corrected[i].final_error_m, r.odometry[i].rmse_m,
-          r.corrected[i].rmse_m, r.map_odometry.mean_error_m, r.map_aligned.mean_error_m,
-          r.map_odometry.completeness, r.map_aligned.completeness, r.patches_odometry,
-          r.patches_aligned, a.patches, a.corrected, a.fused, a.no_reference, a.icp_failed,
-          a.rejected, a.median_time_s, a.max_time_s, r.wall_odometry_s, r.wall_aligned_s);
+      std::snprintf(line, sizeof(line),
+                    "%llu,%zu,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%zu,%zu,%zu,%zu,"
+                    "%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.1f,%.1f\n",
+                    static_cast<unsigned long long>(r.seed), i, r.odometry[i].length_m,
+                    r.colocalized_at_s[i], r.odometry[i].final_error_m,
+                    r.corrected[i].final_error_m, r.odometry[i].rmse_m, r.corrected[i].rmse_m,
+                    r.map_odometry.mean_error_m, r.map_aligned.mean_error_m,
+                    r.map_odometry.completeness, r.map_aligned.completeness, r.patches_odometry,
+                    r.patches_aligned, a.patches, a.corrected, a.fused, a.no_reference,
+                    a.icp_failed, a.rejected, a.median_time_s, a.max_time_s, a.median_map_thread_s,
+                    a.max_map_thread_s, r.wall_odometry_s, r.wall_aligned_s);
       out += line;
     }
   }

@@ -162,7 +162,7 @@ TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
 
 AlignmentSummary summarizeAlignments(const std::vector<align::AlignmentRecord>& records) {
   AlignmentSummary out;
-  std::vector<double> times;
+  std::vector<double> times, map_times;
   for (const align::AlignmentRecord& r : records) {
     ++out.patches;
     switch (r.outcome) {
@@ -183,11 +183,15 @@ AlignmentSummary summarizeAlignments(const std::vector<align::AlignmentRecord>& 
         break;
     }
     times.push_back(r.compute_time_s);
+    map_times.push_back(r.map_thread_time_s);
   }
   if (!times.empty()) {
     std::sort(times.begin(), times.end());
+    std::sort(map_times.begin(), map_times.end());
     out.median_time_s = times[times.size() / 2];
     out.max_time_s = times.back();
+    out.median_map_thread_s = map_times[map_times.size() / 2];
+    out.max_map_thread_s = map_times.back();
   }
   return out;
 }

@@ -77,7 +77,8 @@ struct TrajectoryError {
 // Algorithm 1's work on one robot's patches.
 struct AlignmentSummary {
   std::size_t patches = 0, corrected = 0, fused = 0, no_reference = 0, icp_failed = 0, rejected = 0;
-  double median_time_s = 0.0, max_time_s = 0.0;  // per patch: sampling, ICP and fusion
+  double median_time_s = 0.0, max_time_s = 0.0;              // per patch: sampling, ICP and fusion
+  double median_map_thread_s = 0.0, max_map_thread_s = 0.0;  // per patch: copies, apply
 };
 [[nodiscard]] AlignmentSummary summarizeAlignments(
     const std::vector<align::AlignmentRecord>& records);

@@ -24,18 +24,19 @@ void writeAlignmentsCsv(const std::filesystem::path& path,
                         const std::vector<align::AlignmentRecord>& records) {
   io::writeFileAtomically(path, [&](std::ostream& out) {
     out << "robot,patch,reference_robot,reference_patch,outcome,icp_status,fitness,inlier_rmse_m,"
-           "correction_m,correction_deg,overlap_m3,time_s\n";
+           "correction_m,correction_deg,overlap_m3,time_s,map_thread_time_s\n";
     for (const align::AlignmentRecord& r : records) {
       const double angle_deg =
           Eigen::AngleAxisd(r.T_correction.linear()).angle() * 180.0 / 3.14159265358979323846;
       char line[320];
-      std::snprintf(line, sizeof(line), "%u,%u,%s,%s,%s,%s,%.4f,%.5f,%.4f,%.3f,%.2f,%.4f\n",
+      std::snprintf(line, sizeof(line), "%u,%u,%s,%s,%s,%s,%.4f,%.5f,%.4f,%.3f,%.2f,%.4f,%.5f\n",
                     r.candidate.robot, r.candidate.patch,
                     r.reference ? std::to_string(r.reference->key.robot).c_str() : "",
                     r.reference ? std::to_string(r.reference->key.patch).c_str() : "",
                     align::toString(r.outcome), r.reference ? align::toString(r.icp.status) : "",
                     r.icp.fitness, r.icp.inlier_rmse_m, r.T_correction.translation().norm(),
-                    angle_deg, r.reference ? r.reference->overlap_m3 : 0.0, r.compute_time_s);
+                    angle_deg, r.reference ? r.reference->overlap_m3 : 0.0, r.compute_time_s,
+                    r.map_thread_time_s);
       out << line;
     }
   });
@@ -56,7 +57,9 @@ nlohmann::json writeAlignmentOutputs(const std::filesystem::path& robot_dir,
           {"icp_failed", a.icp_failed},
           {"rejected", a.rejected},
           {"median_time_s", a.median_time_s},
-          {"max_time_s", a.max_time_s}};
+          {"max_time_s", a.max_time_s},
+          {"median_map_thread_s", a.median_map_thread_s},
+          {"max_map_thread_s", a.max_map_thread_s}};
 }
 
 void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& result,
