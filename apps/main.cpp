@@ -52,6 +52,14 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// A world file (.yaml) or a generator's world.
+sim::World loadWorld(const std::string& world, std::uint64_t generator_seed) {
+  const fs::path path(world);
+  return (path.extension() == ".yaml" || path.extension() == ".yml")
+             ? io::loadWorldFile(path)
+             : sim::generateWorld(world, generator_seed);
+}
+
 // The built-in sequence: the demo room rendered along its loop, written in the 7-Scenes
 // layout so that it is read back like any recorded dataset.
 fs::path writeDemoDataset(const fs::path& out, int frames) {
@@ -253,10 +261,7 @@ void addSimCommand(CLI::App& app, SimOptions& o) {
 }
 
 int runSim(const SimOptions& o) {
-  const fs::path world_path(o.world);
-  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
-                               ? io::loadWorldFile(world_path)
-                               : sim::generateWorld(o.world, o.seed);
+  const sim::World world = loadWorld(o.world, o.seed);
   mission::SimMissionConfig config;
   config.robots = o.robots;
   config.route = o.route;
@@ -370,10 +375,7 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
 }
 
 int runExplore(const ExploreOptions& o) {
-  const fs::path world_path(o.world);
-  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
-                               ? io::loadWorldFile(world_path)
-                               : sim::generateWorld(o.world, o.world_seed);
+  const sim::World world = loadWorld(o.world, o.world_seed);
   mission::ExploreMissionConfig config;
   config.robots = o.robots;
   config.seed = o.seed;
@@ -497,10 +499,7 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
 }
 
 int runBenchAlign(const BenchAlignOptions& o) {
-  const fs::path world_path(o.world);
-  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
-                               ? io::loadWorldFile(world_path)
-                               : sim::generateWorld(o.world, o.world_seed);
+  const sim::World world = loadWorld(o.world, o.world_seed);
   mission::AlignExperimentConfig config;
   config.mission.route = o.route;
   config.mission.robots = o.robots;
@@ -582,10 +581,7 @@ void addBenchCommand(CLI::App& app, BenchExploreOptions& o, BenchAlignOptions& a
 }
 
 int runBenchExplore(const BenchExploreOptions& o) {
-  const fs::path world_path(o.world);
-  const sim::World world = (world_path.extension() == ".yaml" || world_path.extension() == ".yml")
-                               ? io::loadWorldFile(world_path)
-                               : sim::generateWorld(o.world, o.world_seed);
+  const sim::World world = loadWorld(o.world, o.world_seed);
   mission::ExploreExperimentConfig config;
   config.team_sizes = o.team_sizes;
   config.runs = o.runs;

@@ -15,6 +15,7 @@
 #include "hobos/core/error.h"
 #include "hobos/io/world_file.h"
 #include "hobos/manifold/patch_update.h"
+#include "hobos/mission/explore_outputs.h"
 #include "hobos/sim/mesh_distance.h"
 #include "hobos/sim/ray_caster.h"
 #include "hobos/sim/sim_clock.h"
@@ -185,14 +186,8 @@ AlignmentSummary summarizeAlignments(const std::vector<align::AlignmentRecord>& 
     times.push_back(r.compute_time_s);
     map_times.push_back(r.map_thread_time_s);
   }
-  if (!times.empty()) {
-    std::sort(times.begin(), times.end());
-    std::sort(map_times.begin(), map_times.end());
-    out.median_time_s = times[times.size() / 2];
-    out.max_time_s = times.back();
-    out.median_map_thread_s = map_times[map_times.size() / 2];
-    out.max_map_thread_s = map_times.back();
-  }
+  std::tie(out.median_time_s, out.max_time_s) = medianAndMax(std::move(times));
+  std::tie(out.median_map_thread_s, out.max_map_thread_s) = medianAndMax(std::move(map_times));
   return out;
 }
 
