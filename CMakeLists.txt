@@ -35,6 +35,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(ompl REQUIRED)
 find_package(nanoflann REQUIRED)  # k-d trees for ICP (align layer, private)
+find_package(Ceres REQUIRED)  # the pose graph over patches (align layer, private)
 # OMPL's config also lists Boost's and ODE's development libraries, which libompl itself
 # already links: take only libompl.
 list(GET OMPL_LIBRARIES 0 HOBOS_OMPL_LIBRARY)

@@ -450,6 +450,7 @@ struct BenchAlignOptions {
   bool target_all = false;
   double capture_m = 0.5;
   double min_fitness = 0.4;
+  bool paper = false;
   fs::path out = "hobos-bench-align";
 };
 
@@ -495,6 +496,8 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
   cmd->add_option("--mode", o.mode, "Alignment beside mapping (background) or inline (sync)")
       ->check(CLI::IsMember({"background", "sync"}))
       ->capture_default_str();
+  cmd->add_flag("--paper", o.paper,
+                "Algorithm 1 as the paper has it: no pose graph, earlier patches never move");
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -515,13 +518,14 @@ int runBenchAlign(const BenchAlignOptions& o) {
   config.mission.alignment.icp.min_fitness = o.min_fitness;
   config.mission.alignment.target_margin_m = o.capture_m;
   config.mission.alignment.icp.max_translation_m = std::max(1.0, 1.5 * o.capture_m);
+  config.mission.alignment.pose_graph = !o.paper;
   config.mission.saved_frames.clear();
   config.seeds = o.seeds;
   config.out = o.out;
   fs::create_directories(o.out);
-  std::printf("world %s, route '%s' x%d, %zu seed(s), drift %.2f%% + %.2f deg/sqrt(m)\n",
+  std::printf("world %s, route '%s' x%d, %zu seed(s), drift %.2f%% + %.2f deg/sqrt(m), %s\n",
               world.name.c_str(), o.route.c_str(), o.laps, o.seeds.size(), o.drift_percent,
-              o.yaw_walk_deg_per_sqrt_m);
+              o.yaw_walk_deg_per_sqrt_m, o.paper ? "Algorithm 1 only" : "with the pose graph");
   std::fflush(stdout);
   std::vector<mission::AlignRunSummary> done;
   const auto runs = mission::runAlignExperiment(

@@ -6,7 +6,7 @@ target_link_libraries(hobos_core INTERFACE Eigen3::Eigen)
 
 hobos_add_layer(tsdf DEPS hobos::core TBB::tbb PRIVATE PkgConfig::ZSTD)
 hobos_add_layer(manifold DEPS hobos::tsdf)
-hobos_add_layer(align DEPS hobos::manifold PRIVATE nanoflann::nanoflann)
+hobos_add_layer(align DEPS hobos::manifold PRIVATE nanoflann::nanoflann Ceres::ceres)
 hobos_add_layer(query DEPS hobos::manifold)
 hobos_add_layer(plan DEPS hobos::query ${HOBOS_OMPL_LIBRARY})
 if(TARGET hobos_plan AND NOT "${OMPL_INCLUDE_DIRS}" STREQUAL "")

@@ -214,17 +214,56 @@ TEST(PatchAlignerConfigTest, InvalidConfigsAreRejected) {
 
 // A drive through the room and back: patch i at a true pose along the way, its pose drifting
 // more and more; every patch after the third can be aligned to an older one.
+Transform drivenTruth(PatchId i) {
+  const double s = double(i);
+  return rigid(0.3 * s, 0.0, Vec3d(0.1 * s, -0.05 * s, 0.2));
+}
+Transform drivenDrift(PatchId i) {
+  const double s = double(i);
+  return rigid(0.01 * s, 0.004 * s, Vec3d(0.03 * s, 0.02 * s, -0.01 * s));
+}
 manifold::ManifoldMap drivenMap(const sim::AnalyticScene& room, std::vector<PatchKey>* keys) {
   manifold::ManifoldMap map = emptyMap();
   const Aabb parts[] = {leftPart(), rightPart()};
   for (PatchId i = 0; i < 6; ++i) {
-    const double s = double(i);
-    const Transform T_true = rigid(0.3 * s, 0.0, Vec3d(0.1 * s, -0.05 * s, 0.2));
-    const Transform T_drift = rigid(0.01 * s, 0.004 * s, Vec3d(0.03 * s, 0.02 * s, -0.01 * s));
-    addPatch(map, room, {1, i}, T_true, parts[i % 2], T_drift);
+    addPatch(map, room, {1, i}, drivenTruth(i), parts[i % 2], drivenDrift(i));
     keys->push_back({1, i});
   }
   return map;
+}
+
+TEST(AlignWorkerTest, ThePoseGraphAlsoCorrectsThePatchesBeforeARevisit) {
+  const sim::AnalyticScene room = test::furnishedRoom();
+  // Mean distance of each patch's corrected pose to its true pose, and how many patches the
+  // graph moved after their own alignment.
+  auto run = [&](bool pose_graph) {
+    std::vector<PatchKey> keys;
+    manifold::ManifoldMap map = drivenMap(room, &keys);
+    PatchAlignerConfig config;
+    config.pose_graph = pose_graph;
+    // This drive's odometry errs by about 4 cm and 0.6 degree a step, whatever its length.
+    config.graph.odometry_sigma_m = 0.05;
+    config.graph.odometry_sigma_per_m = 0.0;
+    config.graph.odometry_sigma_rad = 0.015;
+    config.graph.odometry_sigma_rad_per_sqrt_m = 0.0;
+    AlignWorker worker(config, AlignMode::kSynchronous);
+    for (const PatchKey& key : keys) worker.submit(key);
+    std::size_t moved = 0;
+    for (const AlignmentRecord& r : worker.poll(map)) moved += r.moved_patches.size();
+    double error = 0.0;
+    for (const PatchKey& key : keys) {
+      const Transform T_raw = drivenDrift(key.patch) * drivenTruth(key.patch);
+      error += translationError(worker.corrections().of(key, worker.T_corr()) * T_raw,
+                                drivenTruth(key.patch));
+    }
+    return std::pair{error / double(keys.size()), moved};
+  };
+  const auto [error_algorithm1, moved_algorithm1] = run(false);
+  const auto [error_graph, moved_graph] = run(true);
+  EXPECT_EQ(moved_algorithm1, 0u);
+  EXPECT_GT(moved_graph, 0u);
+  // Patches 1 and 2 have no reference of their own; Algorithm 1 leaves them drifted.
+  EXPECT_LT(error_graph, 0.6 * error_algorithm1) << error_graph << " vs " << error_algorithm1;
 }
 
 TEST(AlignWorkerTest, BackgroundAndSynchronousModesAgree) {
@@ -285,39 +324,48 @@ TEST(AlignWorkerTest, ChangingTheFrameMovesThePatchesAndConjugatesTCorr) {
   manifold::ManifoldMap map = drivenMap(room, &keys);
   AlignWorker worker({}, AlignMode::kBackground);
   for (const PatchKey& key : keys) worker.submit(key);
-  const Transform T_corr_old = [&] {
-    AlignWorker sync({}, AlignMode::kSynchronous);
-    std::vector<PatchKey> k2;
-    manifold::ManifoldMap copy = drivenMap(room, &k2);
-    for (const PatchKey& key : k2) sync.submit(key);
-    (void)sync.poll(copy);
-    return sync.T_corr();
-  }();
+  // The same alignments without the change of frame.
+  std::vector<PatchKey> keys_old;
+  manifold::ManifoldMap map_old = drivenMap(room, &keys_old);
+  AlignWorker sync({}, AlignMode::kSynchronous);
+  for (const PatchKey& key : keys_old) sync.submit(key);
+  (void)sync.poll(map_old);
+
   const Transform T_new_old = rigid(1.0, 0.0, Vec3d(5.0, -2.0, 0.0));
   const std::vector<AlignmentRecord> done = worker.changeFrame(map, T_new_old);
   EXPECT_EQ(done.size(), keys.size());  // the submitted ones finished first
-  EXPECT_TRUE(worker.T_corr().isApprox(T_new_old * T_corr_old * T_new_old.inverse(), 1e-9));
-  for (const AlignmentRecord& r : done) {
-    const manifold::Patch* patch = map.privateMap().find(r.candidate);
-    if (patch == nullptr) continue;  // fused
-    EXPECT_TRUE(patch->T_world_patch.isApprox(T_new_old * r.T_world_patch_after, 1e-9));
+  EXPECT_TRUE(worker.T_corr().isApprox(T_new_old * sync.T_corr() * T_new_old.inverse(), 1e-9));
+  ASSERT_EQ(map.privateMap().size(), map_old.privateMap().size());
+  for (const auto& [key, patch] : map_old.privateMap().patches()) {
+    const manifold::Patch* moved = map.privateMap().find(key);
+    ASSERT_NE(moved, nullptr);
+    EXPECT_TRUE(moved->T_world_patch.isApprox(T_new_old * patch->T_world_patch, 1e-9));
+    EXPECT_TRUE(worker.corrections()
+                    .of(key, Transform::Identity())
+                    .isApprox(T_new_old * sync.corrections().of(key, Transform::Identity()) *
+                                  T_new_old.inverse(),
+                              1e-9));
   }
 }
 
 TEST(PatchCorrectionsTest, APoseMovesWithThePatchItWasMappedInto) {
-  AlignmentRecord record;
-  record.candidate = {1, 4};
-  record.T_world_patch_before = rigid(0.3, 0.0, Vec3d(1, 2, 0));
-  record.T_world_patch_after = rigid(0.32, 0.0, Vec3d(1.1, 1.9, 0));
+  const Transform T_before = rigid(0.3, 0.0, Vec3d(1, 2, 0));
+  const Transform T_after = rigid(0.32, 0.0, Vec3d(1.1, 1.9, 0));
   PatchCorrections corrections;
-  corrections.record(record);
+  corrections.set({1, 4}, T_after * T_before.inverse());
   const Transform T_world_robot = rigid(0.5, 0.0, Vec3d(1.5, 2.5, 0.2));
   const Transform fallback = rigid(0.0, 0.0, Vec3d(0, 0, 1));
   // The robot keeps its pose relative to the patch.
   const Transform corrected = corrections.of({1, 4}, fallback) * T_world_robot;
-  EXPECT_TRUE((record.T_world_patch_after.inverse() * corrected)
-                  .isApprox(record.T_world_patch_before.inverse() * T_world_robot, 1e-12));
+  EXPECT_TRUE(
+      (T_after.inverse() * corrected).isApprox(T_before.inverse() * T_world_robot, 1e-12));
   EXPECT_TRUE(corrections.of({1, 5}, fallback).isApprox(fallback));
+  // In another frame, the correction of the re-expressed pose is the re-expressed corrected
+  // pose.
+  const Transform T_new_old = rigid(-1.1, 0.0, Vec3d(4, -3, 0));
+  corrections.changeFrame(T_new_old);
+  EXPECT_TRUE((corrections.of({1, 4}, fallback) * T_new_old * T_world_robot)
+                  .isApprox(T_new_old * corrected, 1e-12));
 }
 
 }  // namespace

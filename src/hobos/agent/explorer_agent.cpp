@@ -157,15 +157,19 @@ void ExplorerAgent::sendPatch(double time_s, const manifold::Patch& patch) {
 }
 
 // Applies finished alignments (all submitted ones if `wait`) and sends what they changed: the
-// corrected patch, or the older patch it was fused into (only its changed blocks).
+// corrected patch, or the older patch it was fused into (only its changed blocks), and the
+// earlier patches the pose graph moved (their new poses).
 void ExplorerAgent::applyAlignments(double time_s, bool wait) {
   std::vector<align::AlignmentRecord> done = wait ? aligner_->drain(map_) : aligner_->poll(map_);
   for (align::AlignmentRecord& record : done) {
     if (!submitted_at_frame_.empty()) submitted_at_frame_.erase(submitted_at_frame_.begin());
-    corrections_.record(record);
     const PatchKey sent = record.outcome == align::AlignmentOutcome::kFused ? record.reference->key
                                                                             : record.candidate;
     if (const manifold::Patch* patch = map_.privateMap().find(sent)) sendPatch(time_s, *patch);
+    for (const PatchKey& key : record.moved_patches)
+      if (const manifold::Patch* patch = map_.privateMap().find(key);
+          patch != nullptr && key != sent && sent_generation_.contains(key))
+        sendPatch(time_s, *patch);
     alignments_.push_back(std::move(record));
   }
 }
@@ -186,7 +190,8 @@ std::vector<std::pair<double, Transform>> ExplorerAgent::correctedTrajectory() c
   const Transform T_corr = aligner_ ? aligner_->T_corr() : Transform::Identity();
   std::vector<std::pair<double, Transform>> out;
   for (const FramePose& f : frame_poses_)
-    out.emplace_back(f.time_s, corrections_.of(f.patch, T_corr) * f.T_world_robot);
+    out.emplace_back(f.time_s, aligner_ ? aligner_->corrections().of(f.patch, T_corr) * f.T_world_robot
+                                        : f.T_world_robot);
   return out;
 }
 

@@ -20,7 +20,6 @@
 
 #include "hobos/agent/messages.h"
 #include "hobos/align/align_worker.h"
-#include "hobos/align/trajectory_correction.h"
 #include "hobos/explore/exploration_grid.h"
 #include "hobos/explore/next_best_view.h"
 #include "hobos/explore/sensor_marking.h"
@@ -181,7 +180,6 @@ class ExplorerAgent {
 
   std::unique_ptr<align::AlignWorker> aligner_;
   std::vector<align::AlignmentRecord> alignments_;
-  align::PatchCorrections corrections_;
   std::map<PatchKey, std::uint64_t> sent_generation_;  // of each own patch sent
   std::vector<std::size_t> submitted_at_frame_;        // depth frame of each patch in the aligner
   std::size_t depth_frames_ = 0;

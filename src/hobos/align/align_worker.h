@@ -33,6 +33,8 @@ class AlignWorker {
 
   [[nodiscard]] AlignMode mode() const { return mode_; }
   [[nodiscard]] const Transform& T_corr() const { return aligner_.T_corr(); }
+  // Owner thread only, like poll().
+  [[nodiscard]] const PatchCorrections& corrections() const { return aligner_.corrections(); }
   [[nodiscard]] const PatchAlignerConfig& config() const { return aligner_.config(); }
 
   // Queues a terminated patch of the private map.

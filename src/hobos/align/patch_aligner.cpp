@@ -68,7 +68,7 @@ std::unique_ptr<manifold::Patch> croppedCopy(const manifold::Patch& patch, const
 }  // namespace
 
 bool PatchAlignerConfig::isValid(std::string* error) const {
-  if (!sampling.isValid(error) || !icp.isValid(error)) return false;
+  if (!sampling.isValid(error) || !icp.isValid(error) || !graph.isValid(error)) return false;
   if (!(target_margin_m >= 0.0) || !std::isfinite(target_margin_m))
     return fail(error, "target_margin_m must be finite and >= 0");
   if (!(max_inlier_rmse_m > 0.0)) return fail(error, "max_inlier_rmse_m must be > 0");
@@ -98,7 +98,8 @@ const char* toString(AlignmentOutcome outcome) {
   return "unknown";
 }
 
-PatchAligner::PatchAligner(PatchAlignerConfig config) : config_(std::move(config)) {
+PatchAligner::PatchAligner(PatchAlignerConfig config)
+    : config_(std::move(config)), graph_(config_.graph) {
   std::string error;
   if (!config_.isValid(&error)) throw std::invalid_argument("patch aligner config: " + error);
 }
@@ -132,6 +133,7 @@ AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& k
     job.reference_patch = std::make_unique<manifold::Patch>(*reference);
     job.reference_generation = reference->tsdf.generation();
   }
+  if (config_.pose_graph) job.graph = graph_;
   job.prepare_time_s = secondsSince(start);
   return job;
 }
@@ -192,6 +194,25 @@ AlignmentResult PatchAligner::compute(AlignmentJob job) const {
       }
     }
   }
+  if (config_.pose_graph) {
+    PatchPoseGraph& graph = job.graph;
+    graph.addPatch(record.candidate, record.T_world_patch_before, record.T_world_patch_after);
+    if (record.outcome == AlignmentOutcome::kCorrected ||
+        record.outcome == AlignmentOutcome::kFused) {
+      const ReferenceMatch& reference = *job.reference;
+      const Transform& T_world_reference =
+          result.fused_reference ? result.fused_reference->T_world_patch
+                                 : job.reference_patch->T_world_patch;
+      if (reference.own && graph.contains(reference.key))
+        graph.addRevisit(reference.key, record.candidate,
+                         T_world_reference.inverse() * record.T_world_patch_after);
+      else
+        graph.addAnchor(record.candidate, record.T_world_patch_after);
+      record.graph_solve = graph.optimize();
+      record.T_world_patch_after = graph.node(record.candidate).T_world_patch;
+    }
+    result.graph = std::move(graph);
+  }
   record.compute_time_s = secondsSince(start);
   record.map_thread_time_s = job.prepare_time_s;
   return result;
@@ -200,10 +221,12 @@ AlignmentResult PatchAligner::compute(AlignmentJob job) const {
 AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult result) {
   const auto start = std::chrono::steady_clock::now();
   AlignmentRecord& record = result.record;
+  if (config_.pose_graph) graph_ = std::move(result.graph);
   manifold::Patch* candidate = map.privateMap().find(record.candidate);
   if (candidate == nullptr) return record;  // deleted meanwhile
-  if (record.outcome == AlignmentOutcome::kCorrected ||
-      record.outcome == AlignmentOutcome::kFused) {
+  const bool corrected = record.outcome == AlignmentOutcome::kCorrected ||
+                         record.outcome == AlignmentOutcome::kFused;
+  if (corrected) {
     candidate->T_world_patch = record.T_world_patch_after;
     T_corr_ = rigidified(record.T_correction * T_corr_);  // T_corr <- T_W<-W' T_corr
   }
@@ -221,6 +244,22 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
       record.fusion = {};
     }
   }
+  if (config_.pose_graph) {
+    // Every own patch where the graph puts it; T_corr is the newest patch's correction.
+    for (const PatchPoseGraph::Node& node : graph_.nodes()) {
+      corrections_.set(node.key, node.T_world_patch * node.T_world_patch_raw.inverse());
+      manifold::Patch* patch = map.privateMap().find(node.key);
+      if (patch == nullptr || patch->active ||
+          patch->T_world_patch.matrix() == node.T_world_patch.matrix())
+        continue;
+      patch->T_world_patch = node.T_world_patch;
+      if (node.key != record.candidate) record.moved_patches.push_back(node.key);
+    }
+    T_corr_ = graph_.correctionOf(record.candidate);
+  } else {
+    corrections_.set(record.candidate,
+                     record.T_world_patch_after * record.T_world_patch_before.inverse());
+  }
   record.T_corr = T_corr_;
   record.map_thread_time_s += secondsSince(start);
   return record;
@@ -228,6 +267,8 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
 
 void PatchAligner::changeFrame(const Transform& T_new_old) {
   T_corr_ = rigidified(T_new_old * T_corr_ * T_new_old.inverse());
+  corrections_.changeFrame(T_new_old);
+  graph_.changeFrame(T_new_old);
 }
 
 AlignmentRecord PatchAligner::align(manifold::ManifoldMap& map, const PatchKey& candidate) {

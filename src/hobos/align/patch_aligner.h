@@ -12,7 +12,10 @@
 //       if P_i and P_j overlap enough: fuse P_i into P_j and delete P_i  (patch_fusion.h)
 //
 // This only corrects the map afterwards ("posterior" corrections); localization is not
-// changed. A patch is fused only into this robot's own patches: the other robots' patches
+// changed. Algorithm 1 never moves a patch again once it is aligned; with `pose_graph` (the
+// default) every alignment also enters a pose graph over this robot's patches
+// (patch_pose_graph.h), whose solution moves the earlier patches too, and T_corr is the
+// newest patch's correction. A patch is fused only into this robot's own patches: the other robots' patches
 // belong to them (they change them and send them), so a public reference only corrects the
 // candidate's pose.
 //
@@ -28,8 +31,10 @@
 
 #include "hobos/align/icp.h"
 #include "hobos/align/patch_fusion.h"
+#include "hobos/align/patch_pose_graph.h"
 #include "hobos/align/reference_search.h"
 #include "hobos/align/surface_samples.h"
+#include "hobos/align/trajectory_correction.h"
 #include "hobos/manifold/manifold_map.h"
 
 namespace hobos::align {
@@ -60,6 +65,9 @@ struct PatchAlignerConfig {
   // Fusion needs this share of the corrected candidate's blocks inside the reference's box.
   double fuse_min_overlap_fraction = 0.5;
   FusionConfig fusion;
+  // Correct the past too (HOBOS; false: Algorithm 1 as the paper has it).
+  bool pose_graph = true;
+  PatchPoseGraphConfig graph;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
@@ -85,6 +93,9 @@ struct AlignmentRecord {
   Transform T_correction = Transform::Identity();          // T_W<-W' of ICP (identity if none)
   Transform T_corr = Transform::Identity();                // the accumulated correction after it
   FusionStats fusion;
+  // With pose_graph: the solve this alignment triggered, and the other own patches it moved.
+  PoseGraphSolve graph_solve;
+  std::vector<PatchKey> moved_patches;
   // Wall clock, for benchmarks: on the worker (sampling, ICP and fusion), and on the map's
   // thread (prepare: pre-correction, reference search and the copies; apply).
   double compute_time_s = 0.0;
@@ -102,12 +113,14 @@ struct AlignmentJob {
   double prepare_time_s = 0.0;
   // With target_all_overlapping: the other overlapping patches, cropped to the candidate's box.
   std::vector<std::unique_ptr<manifold::Patch>> context;
+  PatchPoseGraph graph;  // with pose_graph: a copy, which compute() extends and solves
 };
 
 struct AlignmentResult {
   AlignmentRecord record;
   std::unique_ptr<manifold::Patch> fused_reference;  // the reference with the candidate in it
   std::uint64_t reference_generation = 0;            // of the reference that was copied
+  PatchPoseGraph graph;                              // with pose_graph: the solved graph
 };
 
 class PatchAligner {
@@ -118,6 +131,9 @@ class PatchAligner {
   [[nodiscard]] const PatchAlignerConfig& config() const { return config_; }
   // T_corr: every correction so far, combined.
   [[nodiscard]] const Transform& T_corr() const { return T_corr_; }
+  // The correction of every patch aligned so far (trajectory_correction.h).
+  [[nodiscard]] const PatchCorrections& corrections() const { return corrections_; }
+  [[nodiscard]] const PatchPoseGraph& graph() const { return graph_; }
 
   // Pre-corrects the candidate (a terminated patch of the private map) by T_corr, finds its
   // reference and copies both. Throws std::invalid_argument if the candidate is not a
@@ -125,13 +141,14 @@ class PatchAligner {
   [[nodiscard]] AlignmentJob prepare(manifold::ManifoldMap& map, const PatchKey& candidate) const;
   // Samples the surfaces, runs ICP and fuses, on the job's copies only.
   [[nodiscard]] AlignmentResult compute(AlignmentJob job) const;
-  // Moves (or fuses and deletes) the candidate and updates T_corr. A candidate deleted
+  // Moves (or fuses and deletes) the candidate, moves the patches the pose graph moved and
+  // updates T_corr. A candidate deleted
   // meanwhile is skipped; a reference changed meanwhile is not fused into (the candidate is
   // still corrected).
   AlignmentRecord apply(manifold::ManifoldMap& map, AlignmentResult result);
 
   // The map was re-expressed by T_new_old (co-localization): T_corr, a correction in the old
-  // frame, becomes T_new_old T_corr T_new_old^-1.
+  // frame, becomes T_new_old T_corr T_new_old^-1; so do the corrections, and the graph moves.
   void changeFrame(const Transform& T_new_old);
 
   // prepare, compute and apply at once.
@@ -140,6 +157,8 @@ class PatchAligner {
  private:
   PatchAlignerConfig config_;
   Transform T_corr_ = Transform::Identity();
+  PatchCorrections corrections_;
+  PatchPoseGraph graph_;
 };
 
 }  // namespace hobos::align

@@ -2,14 +2,14 @@
 
 namespace hobos::align {
 
-void PatchCorrections::record(const AlignmentRecord& alignment) {
-  corrections_[alignment.candidate] =
-      alignment.T_world_patch_after * alignment.T_world_patch_before.inverse();
-}
-
 Transform PatchCorrections::of(const PatchKey& key, const Transform& fallback) const {
   const auto it = corrections_.find(key);
   return it == corrections_.end() ? fallback : it->second;
+}
+
+void PatchCorrections::changeFrame(const Transform& T_new_old) {
+  const Transform T_old_new = T_new_old.inverse();
+  for (auto& [key, correction] : corrections_) correction = T_new_old * correction * T_old_new;
 }
 
 }  // namespace hobos::align

@@ -424,8 +424,7 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   for (std::size_t i = 0; i < result.robots.size(); ++i) {
     RobotRun& run = result.robots[i];
     if (!aligners.empty()) {
-      align::PatchCorrections corrections;
-      for (const align::AlignmentRecord& r : run.alignments) corrections.record(r);
+      const align::PatchCorrections& corrections = aligners[i]->corrections();
       for (std::size_t k = 0; k < run.estimated_trajectory.size(); ++k) {
         const StampedPose& pose = run.estimated_trajectory[k];
         run.corrected_trajectory.push_back(
