@@ -318,6 +318,9 @@ struct ExploreOptions {
   bool random_starts = false;
   bool true_poses = false;
   bool align = false;
+  bool posterior = false;
+  double drift_percent = sim::OdometryConfig{}.drift_percent;
+  double yaw_walk_deg_per_sqrt_m = sim::OdometryConfig{}.yaw_walk_deg_per_sqrt_m;
   double stop_coverage = 0.9;
   double max_time_s = 900.0;
   double beta = 0.25;
@@ -357,8 +360,18 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
   cmd->add_flag("--random-starts", o.random_starts, "Random free starts instead of the world's");
   cmd->add_flag("--true-poses", o.true_poses, "Map with ground-truth poses instead of odometry");
   cmd->add_flag("--align", o.align,
-                "Each robot aligns and fuses its terminated patches (Algorithm 1) before sending "
-                "them");
+                "Each robot aligns and fuses its terminated patches (Algorithm 1 and a pose "
+                "graph) before sending them, and plans with its corrected pose");
+  cmd->add_flag("--posterior", o.posterior,
+                "With --align: the paper's posterior correction only (the map is corrected, the "
+                "robot plans with its odometry pose)");
+  cmd->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  cmd->add_option("--yaw-walk", o.yaw_walk_deg_per_sqrt_m,
+                  "Odometry heading random walk, degrees per square root of metre")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   cmd->add_option("--stop-coverage", o.stop_coverage, "Grid coverage that ends the mission")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
@@ -386,6 +399,9 @@ int runExplore(const ExploreOptions& o) {
   config.max_time_s = o.max_time_s;
   config.agent.align_patches = o.align;
   config.agent.align_apply_after_frames = 2;  // replays the same whatever the load
+  config.agent.plan_with_corrected_pose = !o.posterior;
+  config.odometry.drift_percent = o.drift_percent;
+  config.odometry.yaw_walk_deg_per_sqrt_m = o.yaw_walk_deg_per_sqrt_m;
   config.agent.nbv.beta_per_m = o.beta;
   config.agent.nbv.strategy = o.strategy == "nbv" ? explore::ExploreStrategy::kNextBestView
                                                   : explore::ExploreStrategy::kNearestFrontier;

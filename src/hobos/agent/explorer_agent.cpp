@@ -102,7 +102,7 @@ ExplorerAgent::ExplorerAgent(RobotId id, const Aabb& box_world, const Transform&
 ExplorerAgent::~ExplorerAgent() = default;
 
 Transform ExplorerAgent::T_world_camera() const {
-  return sim::toTransform(pose_, floor_z_m_) * T_robot_camera_;
+  return T_map_odometry_ * sim::toTransform(odometry_pose_, floor_z_m_) * T_robot_camera_;
 }
 
 // Algorithm 2's free space: "a position is considered feasible if it lies in a non-occupied
@@ -112,12 +112,40 @@ bool ExplorerAgent::planningFree(const Vec3d& p_world) const {
   return cell && grid_.isExplored(*cell) && !grid_.isOccupied(*cell);
 }
 
-void ExplorerAgent::onOdometry(double /*time_s*/, const sim::Pose2d& pose_world, double floor_z_m) {
+void ExplorerAgent::onOdometry(double /*time_s*/, const sim::Pose2d& pose_odometry,
+                               double floor_z_m) {
   if (have_pose_ && activity_ == AgentActivity::kLookingAround)
-    look_turned_rad_ += std::abs(sim::wrapAngle(pose_world.yaw_rad - pose_.yaw_rad));
-  pose_ = pose_world;
+    look_turned_rad_ += std::abs(sim::wrapAngle(pose_odometry.yaw_rad - odometry_pose_.yaw_rad));
+  odometry_pose_ = pose_odometry;
   floor_z_m_ = floor_z_m;
   have_pose_ = true;
+  updatePose();
+}
+
+// The pose the robot maps and plans with: T_map_odometry odometry.
+void ExplorerAgent::updatePose() {
+  if (T_map_odometry_.matrix() == Transform::Identity().matrix()) {
+    pose_ = odometry_pose_;
+    return;
+  }
+  const Transform T_map_robot = T_map_odometry_ * sim::toTransform(odometry_pose_, floor_z_m_);
+  const Mat3d& R = T_map_robot.linear();
+  pose_ = {T_map_robot.translation().x(), T_map_robot.translation().y(),
+           std::atan2(R(1, 0), R(0, 0))};
+}
+
+// A new correction of odometry. What is being mapped moves with the robot (the active patch,
+// the frame waiting for the grid), so that it stays where the robot sees it.
+void ExplorerAgent::setCorrection(const Transform& T_map_odometry) {
+  if (T_map_odometry.matrix() == T_map_odometry_.matrix()) return;
+  const Transform T_new_old = T_map_odometry * T_map_odometry_.inverse();
+  if (const manifold::Patch* active = map_.privateMap().activePatch()) {
+    manifold::Patch* patch = map_.privateMap().find(active->key);
+    patch->T_world_patch = T_new_old * patch->T_world_patch;
+  }
+  pending_T_world_camera_ = T_new_old * pending_T_world_camera_;
+  T_map_odometry_ = T_map_odometry;
+  updatePose();
 }
 
 void ExplorerAgent::onDepth(double time_s, const DepthImage& depth,
@@ -127,12 +155,12 @@ void ExplorerAgent::onDepth(double time_s, const DepthImage& depth,
   const manifold::FrameResult frame =
       map_.privateMap().integrate(manifold::DepthFrame{depth, intrinsics, T, time_s});
   ++depth_frames_;
-  frame_poses_.push_back({time_s, sim::toTransform(pose_, floor_z_m_), frame.patch});
+  frame_poses_.push_back({time_s, sim::toTransform(odometry_pose_, floor_z_m_), frame.patch});
   // "The local patches ... are broadcasted ... as soon as they are completed" (after their
   // alignment, when there is one).
   if (frame.terminated) {
     if (aligner_) {
-      aligner_->submit(frame.terminated->key);
+      aligner_->submit(frame.terminated->key, T_map_odometry_);
       submitted_at_frame_.push_back(depth_frames_);
     } else if (const manifold::Patch* patch = map_.privateMap().find(frame.terminated->key)) {
       sendPatch(time_s, *patch);
@@ -172,6 +200,7 @@ void ExplorerAgent::applyAlignments(double time_s, bool wait) {
         sendPatch(time_s, *patch);
     alignments_.push_back(std::move(record));
   }
+  if (config_.plan_with_corrected_pose && !done.empty()) setCorrection(aligner_->T_corr());
 }
 
 void ExplorerAgent::finishAlignment(double time_s) {
@@ -190,8 +219,9 @@ std::vector<std::pair<double, Transform>> ExplorerAgent::correctedTrajectory() c
   const Transform T_corr = aligner_ ? aligner_->T_corr() : Transform::Identity();
   std::vector<std::pair<double, Transform>> out;
   for (const FramePose& f : frame_poses_)
-    out.emplace_back(f.time_s, aligner_ ? aligner_->corrections().of(f.patch, T_corr) * f.T_world_robot
-                                        : f.T_world_robot);
+    out.emplace_back(f.time_s, aligner_
+                                   ? aligner_->corrections().of(f.patch, T_corr) * f.T_world_robot
+                                   : f.T_world_robot);
   return out;
 }
 

@@ -71,6 +71,10 @@ struct ExplorerAgentConfig {
   // n > 0: exactly n depth frames after its patch ended, waiting for it if it is late, so
   // that a simulated mission replays the same whatever the machine's load.
   int align_apply_after_frames = 0;
+  // The robot's own pose corrected too (HOBOS): it maps, plans and reports its position with
+  // T_corr applied to its odometry, in the frame of its corrected patches; false: the paper's
+  // posterior correction, which moves the map but leaves the robot where odometry says.
+  bool plan_with_corrected_pose = true;
   int max_failed_views = 8;
   std::size_t min_progress_cells = 10;
   double stall_timeout_s = 60.0;
@@ -95,7 +99,7 @@ class ExplorerAgent {
   ExplorerAgent& operator=(const ExplorerAgent&) = delete;
 
   // The robot's pose as its odometry estimates it (world frame, on the floor at floor_z_m).
-  void onOdometry(double time_s, const sim::Pose2d& pose_world, double floor_z_m = 0.0);
+  void onOdometry(double time_s, const sim::Pose2d& pose_odometry, double floor_z_m = 0.0);
   // A depth image taken at the last odometry pose.
   void onDepth(double time_s, const DepthImage& depth, const PinholeIntrinsics& intrinsics);
   // A message from another robot. Damaged payloads are counted and dropped.
@@ -119,6 +123,10 @@ class ExplorerAgent {
   [[nodiscard]] const std::vector<align::AlignmentRecord>& alignments() const {
     return alignments_;
   }
+  // The pose the robot maps and plans with: odometry, corrected with plan_with_corrected_pose.
+  [[nodiscard]] const sim::Pose2d& pose() const { return pose_; }
+  // The correction applied to odometry (identity without plan_with_corrected_pose).
+  [[nodiscard]] const Transform& T_map_odometry() const { return T_map_odometry_; }
   // The pose of each depth frame as the odometry gave it, and the same moved by the
   // correction of the patch it went into (paper 000, Fig. 4), world frame.
   [[nodiscard]] std::vector<std::pair<double, Transform>> estimatedTrajectory() const;
@@ -139,6 +147,8 @@ class ExplorerAgent {
   void finish(const std::string& reason);
   void applyAlignments(double time_s, bool wait);
   void sendPatch(double time_s, const manifold::Patch& patch);
+  void updatePose();
+  void setCorrection(const Transform& T_map_odometry);
 
   RobotId id_;
   ExplorerAgentConfig config_;
@@ -150,7 +160,9 @@ class ExplorerAgent {
   plan::BSplineSmoother smoother_;
   plan::PathTracker tracker_;
 
-  sim::Pose2d pose_{};
+  sim::Pose2d odometry_pose_{};
+  Transform T_map_odometry_ = Transform::Identity();
+  sim::Pose2d pose_{};  // T_map_odometry_ odometry_pose_, on the floor
   double floor_z_m_ = 0.0;
   bool have_pose_ = false;
   std::optional<DepthImage> pending_depth_;

@@ -45,11 +45,11 @@ void AlignWorker::run() {
 
 void AlignWorker::startNext(manifold::ManifoldMap& map) {
   while (!in_flight_ && !queue_.empty()) {
-    const PatchKey key = queue_.front();
+    const Submitted next = queue_.front();
     queue_.pop_front();
-    const manifold::Patch* patch = map.privateMap().find(key);
+    const manifold::Patch* patch = map.privateMap().find(next.key);
     if (patch == nullptr || patch->active) continue;  // gone (or never terminated)
-    AlignmentJob job = aligner_.prepare(map, key);
+    AlignmentJob job = aligner_.prepare(map, next.key, next.T_applied);
     {
       std::lock_guard lock(mutex_);
       job_ = std::move(job);
@@ -63,10 +63,11 @@ std::vector<AlignmentRecord> AlignWorker::poll(manifold::ManifoldMap& map) {
   std::vector<AlignmentRecord> done;
   if (mode_ == AlignMode::kSynchronous) {
     while (!queue_.empty()) {
-      const PatchKey key = queue_.front();
+      const Submitted next = queue_.front();
       queue_.pop_front();
-      const manifold::Patch* patch = map.privateMap().find(key);
-      if (patch != nullptr && !patch->active) done.push_back(aligner_.align(map, key));
+      const manifold::Patch* patch = map.privateMap().find(next.key);
+      if (patch != nullptr && !patch->active)
+        done.push_back(aligner_.align(map, next.key, next.T_applied));
     }
     return done;
   }

@@ -37,8 +37,11 @@ class AlignWorker {
   [[nodiscard]] const PatchCorrections& corrections() const { return aligner_.corrections(); }
   [[nodiscard]] const PatchAlignerConfig& config() const { return aligner_.config(); }
 
-  // Queues a terminated patch of the private map.
-  void submit(const PatchKey& candidate) { queue_.push_back(candidate); }
+  // Queues a terminated patch of the private map, whose pose carries the correction
+  // `T_applied` already (PatchAligner::prepare).
+  void submit(const PatchKey& candidate, const Transform& T_applied = Transform::Identity()) {
+    queue_.push_back({candidate, T_applied});
+  }
   // Applies what has finished and starts what is queued; returns the patches done now, in
   // submission order. Rethrows an exception raised by the alignment of a patch.
   [[nodiscard]] std::vector<AlignmentRecord> poll(manifold::ManifoldMap& map);
@@ -57,8 +60,12 @@ class AlignWorker {
 
   AlignMode mode_;
   PatchAligner aligner_;
-  std::deque<PatchKey> queue_;  // owner thread only
-  bool in_flight_ = false;      // owner thread only
+  struct Submitted {
+    PatchKey key;
+    Transform T_applied;
+  };
+  std::deque<Submitted> queue_;  // owner thread only
+  bool in_flight_ = false;       // owner thread only
 
   std::mutex mutex_;
   std::condition_variable wake_;

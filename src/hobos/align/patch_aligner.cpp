@@ -104,16 +104,17 @@ PatchAligner::PatchAligner(PatchAlignerConfig config)
   if (!config_.isValid(&error)) throw std::invalid_argument("patch aligner config: " + error);
 }
 
-AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& key) const {
+AlignmentJob PatchAligner::prepare(manifold::ManifoldMap& map, const PatchKey& key,
+                                   const Transform& T_applied) const {
   manifold::Patch* candidate = map.privateMap().find(key);
   if (candidate == nullptr || candidate->active)
     throw std::invalid_argument("patch alignment: the candidate is not a terminated own patch");
   const auto start = std::chrono::steady_clock::now();
   AlignmentJob job;
   job.candidate_key = key;
-  job.T_world_patch_before = candidate->T_world_patch;
+  job.T_world_patch_before = rigidified(T_applied.inverse() * candidate->T_world_patch);
   // Algorithm 1: "Correct P_i by T_corr".
-  candidate->T_world_patch = rigidified(T_corr_ * candidate->T_world_patch);
+  candidate->T_world_patch = rigidified(T_corr_ * job.T_world_patch_before);
   const std::vector<ReferenceMatch> overlapping =
       findOverlappingPatches(map, *candidate, config_.reference);
   if (!overlapping.empty()) job.reference = overlapping.front();
@@ -255,7 +256,7 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
       patch->T_world_patch = node.T_world_patch;
       if (node.key != record.candidate) record.moved_patches.push_back(node.key);
     }
-    T_corr_ = graph_.correctionOf(record.candidate);
+    if (record.graph_solve.solved) T_corr_ = graph_.correctionOf(record.candidate);
   } else {
     corrections_.set(record.candidate,
                      record.T_world_patch_after * record.T_world_patch_before.inverse());
@@ -271,8 +272,9 @@ void PatchAligner::changeFrame(const Transform& T_new_old) {
   graph_.changeFrame(T_new_old);
 }
 
-AlignmentRecord PatchAligner::align(manifold::ManifoldMap& map, const PatchKey& candidate) {
-  return apply(map, compute(prepare(map, candidate)));
+AlignmentRecord PatchAligner::align(manifold::ManifoldMap& map, const PatchKey& candidate,
+                                    const Transform& T_applied) {
+  return apply(map, compute(prepare(map, candidate, T_applied)));
 }
 
 }  // namespace hobos::align

@@ -88,7 +88,7 @@ struct AlignmentRecord {
   AlignmentOutcome outcome = AlignmentOutcome::kNoReference;
   IcpResult icp;                                           // meaningful when there is a reference
   std::size_t source_points = 0, target_points = 0;        // surface samples given to ICP
-  Transform T_world_patch_before = Transform::Identity();  // pose at termination
+  Transform T_world_patch_before = Transform::Identity();  // odometry pose at termination
   Transform T_world_patch_after = Transform::Identity();   // pose of its data after alignment
   Transform T_correction = Transform::Identity();          // T_W<-W' of ICP (identity if none)
   Transform T_corr = Transform::Identity();                // the accumulated correction after it
@@ -136,9 +136,12 @@ class PatchAligner {
   [[nodiscard]] const PatchPoseGraph& graph() const { return graph_; }
 
   // Pre-corrects the candidate (a terminated patch of the private map) by T_corr, finds its
-  // reference and copies both. Throws std::invalid_argument if the candidate is not a
+  // reference and copies both. `T_applied` is the correction its pose carries already (a robot
+  // that maps with its corrected pose, T_corr when the patch was made): its odometry pose is
+  // T_applied^-1 T_world_patch. Throws std::invalid_argument if the candidate is not a
   // terminated private patch.
-  [[nodiscard]] AlignmentJob prepare(manifold::ManifoldMap& map, const PatchKey& candidate) const;
+  [[nodiscard]] AlignmentJob prepare(manifold::ManifoldMap& map, const PatchKey& candidate,
+                                     const Transform& T_applied = Transform::Identity()) const;
   // Samples the surfaces, runs ICP and fuses, on the job's copies only.
   [[nodiscard]] AlignmentResult compute(AlignmentJob job) const;
   // Moves (or fuses and deletes) the candidate, moves the patches the pose graph moved and
@@ -152,7 +155,8 @@ class PatchAligner {
   void changeFrame(const Transform& T_new_old);
 
   // prepare, compute and apply at once.
-  AlignmentRecord align(manifold::ManifoldMap& map, const PatchKey& candidate);
+  AlignmentRecord align(manifold::ManifoldMap& map, const PatchKey& candidate,
+                        const Transform& T_applied = Transform::Identity());
 
  private:
   PatchAlignerConfig config_;

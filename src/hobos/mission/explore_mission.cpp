@@ -221,6 +221,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       const double z = r.body.config().floor_z_m;
       run.true_trajectory.push_back({now, r.body.T_world_base()});
       run.estimated_trajectory.push_back({now, r.odometry.T_world_robot(z)});
+      run.planning_trajectory.push_back({now, sim::toTransform(r.agent->pose(), z)});
       const std::size_t views_before = r.agent->nbvLog().size();
       const sim::Velocity command = run.collided ? sim::Velocity{} : r.agent->step(now);
       for (std::size_t k = views_before; k < r.agent->nbvLog().size(); ++k)
@@ -276,6 +277,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     for (const auto& [key, patch] : a.map().privateMap().patches())
       manifold::appendMesh(result.merged_mesh, manifold::worldMesh(*patch));
   }
+  result.merged_map = mapAccuracy(result.merged_mesh, seen_world, {}, 0.0);
   return result;
 }
 

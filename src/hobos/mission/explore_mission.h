@@ -59,6 +59,9 @@ struct ExplorerRun {
   // corrected by them (paper 000, Fig. 4).
   std::vector<align::AlignmentRecord> alignments;
   std::vector<StampedPose> corrected_trajectory;
+  // The pose the robot planned with at each step: odometry, or odometry corrected as it went
+  // (the agent's plan_with_corrected_pose).
+  std::vector<StampedPose> planning_trajectory;
   std::vector<double> nbv_times_s;  // wall time of each next-best-view computation
   int views_planned = 0, views_failed = 0;
   bool collided = false;
@@ -80,6 +83,7 @@ struct ExploreMissionResult {
   std::size_t messages[4] = {0, 0, 0, 0};  // by agent::MessageKind
   std::size_t message_bytes = 0;
   TriangleMesh merged_mesh;  // every robot's private patches, coloured by robot
+  MapAccuracy merged_map;    // its vertices against the world's surface
 };
 
 using ExploreProgress = std::function<void(double sim_time_s, double grid_coverage)>;

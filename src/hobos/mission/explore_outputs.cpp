@@ -34,6 +34,14 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
         config.agent.align_patches
             ? writeAlignmentOutputs(robot_dir, run.alignments, run.corrected_trajectory)
             : nlohmann::json(nullptr);
+    auto poseError = [&](const std::vector<StampedPose>& estimate) {
+      if (estimate.empty()) return nlohmann::json(nullptr);
+      const TrajectoryError e = trajectoryError(run.true_trajectory, estimate);
+      return nlohmann::json{{"rmse_m", e.rmse_m}, {"final_m", e.final_error_m}};
+    };
+    const nlohmann::json pose_error = {{"odometry", poseError(run.estimated_trajectory)},
+                                       {"planning", poseError(run.planning_trajectory)},
+                                       {"corrected", poseError(run.corrected_trajectory)}};
     const auto [median, max] = medianAndMax(run.nbv_times_s);
     all_nbv.insert(all_nbv.end(), run.nbv_times_s.begin(), run.nbv_times_s.end());
     robots.push_back({{"name", run.name},
@@ -46,6 +54,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
                       {"collided", run.collided},
                       {"stopped_because", run.done_reason},
                       {"dropped_messages", run.dropped_messages},
+                      {"pose_error", pose_error},
                       {"alignment", alignment}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
@@ -67,6 +76,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
       {"ended_because", result.end_reason},
       {"final_grid_coverage", last.grid},
       {"final_truth_coverage", last.truth},
+      {"map_mean_error_m", result.merged_map.mean_error_m},
       {"box_cells", result.box_cells},
       {"observable_cells", result.observable_cells},
       {"grid_cell_m", config.agent.grid_cell_m},

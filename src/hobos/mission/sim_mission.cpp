@@ -142,22 +142,22 @@ MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
 TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
                                 const std::vector<StampedPose>& estimate) {
   TrajectoryError out;
-  const std::size_t n = std::min(truth.size(), estimate.size());
-  double sum2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e =
-        (truth[i].T_world_robot.translation() - estimate[i].T_world_robot.translation()).norm();
-    sum2 += e * e;
-    if (i > 0)
-      out.length_m +=
-          (truth[i].T_world_robot.translation() - truth[i - 1].T_world_robot.translation()).norm();
+  if (truth.empty() || estimate.empty()) return out;
+  // Each estimated pose against the true pose nearest in time (both ordered by time).
+  double sum2 = 0.0, error = 0.0;
+  std::size_t j = 0;
+  for (const StampedPose& e : estimate) {
+    while (j + 1 < truth.size() &&
+           std::abs(truth[j + 1].time_s - e.time_s) <= std::abs(truth[j].time_s - e.time_s))
+      ++j;
+    error = (truth[j].T_world_robot.translation() - e.T_world_robot.translation()).norm();
+    sum2 += error * error;
   }
-  if (n > 0) {
-    out.rmse_m = std::sqrt(sum2 / double(n));
-    out.final_error_m =
-        (truth[n - 1].T_world_robot.translation() - estimate[n - 1].T_world_robot.translation())
-            .norm();
-  }
+  for (std::size_t i = 1; i <= j; ++i)
+    out.length_m +=
+        (truth[i].T_world_robot.translation() - truth[i - 1].T_world_robot.translation()).norm();
+  out.rmse_m = std::sqrt(sum2 / double(estimate.size()));
+  out.final_error_m = error;
   return out;
 }
 

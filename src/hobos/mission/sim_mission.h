@@ -140,6 +140,7 @@ using MissionProgress = std::function<void(double sim_time_s, double route_done_
 [[nodiscard]] MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
                                       const std::vector<Vec3d>& seen_surface_world,
                                       double threshold_m);
+// Each estimated pose against the true pose nearest in time.
 [[nodiscard]] TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
                                               const std::vector<StampedPose>& estimate);
 
