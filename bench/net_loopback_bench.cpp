@@ -1,9 +1,11 @@
 // net_loopback_bench: HOBOSnet on real sockets, every node in this process on loopback (one
 // io_context, one thread). Each node publishes a fleet item every --item-period seconds and
 // its position at 10 Hz; reported: item deliveries, latency from publication to delivery
-// (wall clock), traffic, and the process's memory.
+// (wall clock), traffic, and the process's memory per node over time (every --rss-every
+// seconds, beside the fleet data a node holds), to show it steady once publishing stops.
 //
 //   net_loopback_bench --nodes 20 --seconds 60
+//   net_loopback_bench --nodes 20 --seconds 180 --publish-seconds 50 --rss-every 30
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -42,12 +44,17 @@ double percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
   CLI::App app("HOBOSnet on loopback sockets");
   std::size_t nodes = 20, item_bytes = 20'000;
-  double seconds = 60.0, item_period_s = 5.0;
+  double seconds = 60.0, item_period_s = 5.0, publish_seconds = -1.0, rss_every_s = 10.0;
   app.add_option("--nodes", nodes, "nodes in this process");
   app.add_option("--seconds", seconds, "wall-clock run time");
   app.add_option("--item-period", item_period_s, "one item per node every (s)");
   app.add_option("--item-bytes", item_bytes, "bytes of each item");
+  app.add_option("--publish-seconds", publish_seconds,
+                 "publish items until then (default: --seconds minus 10)");
+  app.add_option("--rss-every", rss_every_s, "sample the memory every (s)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  if (publish_seconds < 0.0) publish_seconds = seconds - 10.0;  // the last items have 10 s
 
   boost::asio::io_context io;
   NetConfig config;
@@ -60,6 +67,7 @@ int main(int argc, char** argv) {
   std::map<FleetItemKey, double> published_s;
   std::vector<double> latencies_s;
   std::size_t deliveries = 0;
+  std::vector<std::size_t> items_held(nodes, 0);  // own and received
   std::vector<std::unique_ptr<AsioTransport>> fleet;
   const long rss_before = residentKiB();
   for (std::size_t i = 0; i < nodes; ++i) {
@@ -67,9 +75,10 @@ int main(int argc, char** argv) {
     transport.bind_host = "127.0.0.1";
     transport.advertised_host = "127.0.0.1";
     fleet.push_back(std::make_unique<AsioTransport>(
-        io, config, RobotId(i + 1), key, transport, [&](const NetAction& action) {
+        io, config, RobotId(i + 1), key, transport, [&, i](const NetAction& action) {
           if (const auto* item = std::get_if<DeliverFleetItem>(&action)) {
             ++deliveries;
+            ++items_held[i];
             latencies_s.push_back(now_s() - published_s.at(item->key));
           }
         }));
@@ -83,11 +92,22 @@ int main(int argc, char** argv) {
   }
 
   std::uint32_t next_item = 1;
-  double next_item_s = 1.0, next_position_s = 0.0;
-  const double publish_until_s = seconds - 10.0;  // the last items have 10 s to spread
+  double next_item_s = 1.0, next_position_s = 0.0, next_rss_s = rss_every_s;
+  struct MemorySample {
+    double t_s;
+    double items_held_per_node;
+    long rss_kib;
+  };
+  std::vector<MemorySample> memory;
   while (now_s() < seconds) {
     io.run_for(std::chrono::milliseconds(5));
     const double t = now_s();
+    if (t >= next_rss_s || t >= seconds) {
+      next_rss_s += rss_every_s;
+      std::size_t held = 0;
+      for (const std::size_t n : items_held) held += n;
+      memory.push_back({t, double(held) / double(nodes), residentKiB() - rss_before});
+    }
     if (t >= next_position_s) {
       next_position_s += 0.1;
       for (auto& node : fleet)
@@ -96,10 +116,11 @@ int main(int argc, char** argv) {
           return std::vector<NetAction>{};
         });
     }
-    if (t >= next_item_s && t < publish_until_s) {
+    if (t >= next_item_s && t < publish_seconds) {
       next_item_s += item_period_s;
       for (std::size_t i = 0; i < nodes; ++i) {
         published_s[{RobotId(i + 1), next_item, 1}] = t;
+        ++items_held[i];
         fleet[i]->post([item = next_item, bytes = item_bytes](HobosNetNode& n, double) {
           n.publishFleetItem(item, 1, std::vector<std::uint8_t>(bytes, 7));
           return std::vector<NetAction>{};
@@ -107,6 +128,11 @@ int main(int argc, char** argv) {
       }
       ++next_item;
     }
+  }
+  if (memory.empty() || memory.back().t_s < seconds - 1.0) {  // and at the end
+    std::size_t held = 0;
+    for (const std::size_t n : items_held) held += n;
+    memory.push_back({now_s(), double(held) / double(nodes), residentKiB() - rss_before});
   }
   std::uint64_t bytes = 0, frames = 0, dropped = 0;
   for (const auto& node : fleet) {
@@ -127,5 +153,18 @@ int main(int argc, char** argv) {
               1e3 * percentile(latencies_s, 0.99), double(bytes) / 1e6 / double(nodes) / minutes,
               double(frames) / double(nodes) / minutes, static_cast<unsigned long long>(dropped),
               double(residentKiB() - rss_before) / 1024.0 / double(nodes));
+
+  // The memory over time: the fleet data held (payload bytes) and the rest (tables, queues,
+  // sockets' buffers, allocator slack), per node.
+  std::printf(
+      "\n| time (s) | items held / node | RSS / node (MiB) | fleet data / node (MiB) |"
+      " rest / node (MiB) |\n");
+  std::printf("| --- | --- | --- | --- | --- |\n");
+  for (const MemorySample& sample : memory) {
+    const double rss_mib = double(sample.rss_kib) / 1024.0 / double(nodes);
+    const double data_mib = sample.items_held_per_node * double(item_bytes) / (1024.0 * 1024.0);
+    std::printf("| %.0f | %.1f | %.2f | %.2f | %.2f |\n", sample.t_s, sample.items_held_per_node,
+                rss_mib, data_mib, rss_mib - data_mib);
+  }
   return 0;
 }
