@@ -33,4 +33,8 @@ if(HOBOS_FUZZ)
   target_compile_options(fuzz_frame_decoder PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_frame_decoder PRIVATE -fsanitize=fuzzer,address,undefined)
   hobos_warnings(fuzz_frame_decoder)
+  # Its seeds: one input of every message (scripts/fuzz writes them before each run).
+  add_executable(frame_decoder_seeds fuzz/frame_decoder_seeds.cpp)
+  target_link_libraries(frame_decoder_seeds PRIVATE hobos::net)
+  hobos_warnings(frame_decoder_seeds)
 endif()
