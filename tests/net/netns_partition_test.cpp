@@ -110,7 +110,7 @@ class NamespacedNode {
       const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(app_period_s));
       std::function<void()> runApplication = [&] {
-        node->post(application);
+        node->post([&application](HobosNetNode& n, double now_s) { return application(n, now_s); });
         app_timer.expires_after(period);
         app_timer.async_wait([&](const boost::system::error_code& error) {
           if (!error) runApplication();
