@@ -467,6 +467,8 @@ struct BenchAlignOptions {
   double capture_m = 0.5;
   double min_fitness = 0.4;
   bool paper = false;
+  double anchor_sigma_m = align::PatchPoseGraphConfig{}.anchor_extra_sigma_m;
+  double anchor_sigma_deg = align::PatchPoseGraphConfig{}.anchor_extra_sigma_rad * 180.0 / M_PI;
   fs::path out = "hobos-bench-align";
 };
 
@@ -514,6 +516,14 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
       ->capture_default_str();
   cmd->add_flag("--paper", o.paper,
                 "Algorithm 1 as the paper has it: no pose graph, earlier patches never move");
+  cmd->add_option("--anchor-sigma", o.anchor_sigma_m,
+                  "Pose graph: another robot's error on its patches, metres (added to ICP's)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--anchor-sigma-deg", o.anchor_sigma_deg,
+                  "Pose graph: another robot's heading error on its patches, degrees")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -535,6 +545,8 @@ int runBenchAlign(const BenchAlignOptions& o) {
   config.mission.alignment.target_margin_m = o.capture_m;
   config.mission.alignment.icp.max_translation_m = std::max(1.0, 1.5 * o.capture_m);
   config.mission.alignment.pose_graph = !o.paper;
+  config.mission.alignment.graph.anchor_extra_sigma_m = o.anchor_sigma_m;
+  config.mission.alignment.graph.anchor_extra_sigma_rad = o.anchor_sigma_deg * M_PI / 180.0;
   config.mission.saved_frames.clear();
   config.seeds = o.seeds;
   config.out = o.out;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "hobos/align/patch_pose_graph.h"
@@ -122,15 +123,18 @@ TEST(PatchPoseGraphTest, TheRobustLossLimitsAWrongMatch) {
   EXPECT_LT(robust, 0.6 * plain);  // 0.17 against 0.35 m: odometry is loose, it still bends
 }
 
-TEST(PatchPoseGraphTest, AnAnchorPullsThePatchToTheOtherRobotsMap) {
-  PatchPoseGraph graph(PatchPoseGraphConfig{.match_robust_scale = 0.0});
+TEST(PatchPoseGraphTest, AnAnchorPullsThePatchInTheRatioOfTheVariances) {
+  const PatchPoseGraphConfig config{.match_robust_scale = 0.0};
+  PatchPoseGraph graph(config);
   graph.addPatch(key(0), planar(0, 0, 0), planar(0, 0, 0));
   graph.addPatch(key(1), planar(2, 0, 0), planar(2, 0, 0));
   const Transform T_world_anchor = planar(2.2, -0.1, 0.01);
   graph.addAnchor(key(1), T_world_anchor);
   ASSERT_TRUE(graph.optimize().solved);
-  // Between odometry and the anchor, in the ratio of their variances (nearly linear here).
-  const double sigma_odometry_m = 0.01 + 0.02 * 2.0, sigma_match_m = 0.02;
+  // Between odometry and the anchor, in the ratio of their variances (the translations'
+  // residuals are linear in them here). The anchor's sigma holds the other robot's error.
+  const double sigma_odometry_m = config.odometry_sigma_m + config.odometry_sigma_per_m * 2.0;
+  const double sigma_match_m = std::hypot(config.match_sigma_m, config.anchor_extra_sigma_m);
   const double share = sigma_odometry_m * sigma_odometry_m /
                        (sigma_odometry_m * sigma_odometry_m + sigma_match_m * sigma_match_m);
   const Vec3d expected = Vec3d(2, 0, 0) + share * Vec3d(0.2, -0.1, 0.0);
@@ -173,6 +177,14 @@ TEST(PatchPoseGraphTest, BadUseIsRejected) {
   EXPECT_THROW(graph.addAnchor(key(7), Transform::Identity()), std::invalid_argument);
   EXPECT_THROW((void)graph.node(key(7)), std::invalid_argument);
   EXPECT_FALSE(graph.optimize().solved);  // one node: nothing to solve
+
+  // A measurement that is not a number leaves every pose as it was.
+  graph.addPatch(key(1), planar(1, 0, 0), planar(1, 0, 0));
+  Transform nan = Transform::Identity();
+  nan.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  graph.addAnchor(key(1), nan);
+  EXPECT_FALSE(graph.optimize().solved);
+  EXPECT_EQ(graph.node(key(1)).T_world_patch.matrix(), planar(1, 0, 0).matrix());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -78,6 +79,8 @@ bool PatchPoseGraphConfig::isValid(std::string* error) const {
                 "pose graph: odometry_sigma_rad must be > 0, odometry_sigma_rad_per_sqrt_m >= 0");
   if (!positive(match_sigma_m) || !positive(match_sigma_rad))
     return fail(error, "pose graph: match sigmas must be > 0");
+  if (!nonNegative(anchor_extra_sigma_m) || !nonNegative(anchor_extra_sigma_rad))
+    return fail(error, "pose graph: anchor_extra sigmas must be >= 0");
   if (!nonNegative(match_robust_scale))
     return fail(error, "pose graph: match_robust_scale must be >= 0");
   if (max_iterations < 1) return fail(error, "pose graph: max_iterations must be >= 1");
@@ -133,8 +136,9 @@ void PatchPoseGraph::addRevisit(const PatchKey& reference, const PatchKey& patch
 }
 
 void PatchPoseGraph::addAnchor(const PatchKey& patch, const Transform& T_world_patch) {
-  edges_.push_back({EdgeKind::kAnchor, 0, indexOf(patch), T_world_patch, config_.match_sigma_m,
-                    config_.match_sigma_rad});
+  edges_.push_back({EdgeKind::kAnchor, 0, indexOf(patch), T_world_patch,
+                    std::hypot(config_.match_sigma_m, config_.anchor_extra_sigma_m),
+                    std::hypot(config_.match_sigma_rad, config_.anchor_extra_sigma_rad)});
 }
 
 PoseGraphSolve PatchPoseGraph::optimize() {
@@ -182,7 +186,9 @@ PoseGraphSolve PatchPoseGraph::optimize() {
   out.iterations = int(summary.iterations.size());
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
-  out.solved = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
+  out.solved = summary.IsSolutionUsable() && std::isfinite(summary.final_cost) &&
+               std::all_of(t.begin(), t.end(), [](double x) { return std::isfinite(x); }) &&
+               std::all_of(q.begin(), q.end(), [](double x) { return std::isfinite(x); });
   if (out.solved) {
     for (std::size_t i = 1; i < nodes_.size(); ++i)
       nodes_[i].T_world_patch = rigid(Eigen::Map<const Vec3d>(&t[3 * i]),

@@ -42,6 +42,12 @@ struct PatchPoseGraphConfig {
   // A converged ICP between surfaces sampled at 5 cm (inlier RMSE <= 3 cm).
   double match_sigma_m = 0.02;
   double match_sigma_rad = 0.0035;  // 0.2 degree
+  // An anchor also carries the other robot's error on its own patch (its drift since it last
+  // knew where it was), which this robot cannot know: added to the match's, in quadrature.
+  // The defaults are odometry's error over a few tens of metres. With 0 (a public patch is
+  // as certain as ICP), a robot takes over the other's drift whole (docs/benchmarks.md).
+  double anchor_extra_sigma_m = 0.5;
+  double anchor_extra_sigma_rad = 0.087;  // 5 degrees
   // Cauchy loss on revisit and anchor edges, at this many sigmas (0: plain least squares).
   double match_robust_scale = 3.0;
   int max_iterations = 50;

@@ -19,24 +19,25 @@ nlohmann::json toJson(const MapAccuracy& a) {
           {"completeness", a.completeness}};
 }
 
-// One line per patch: what Algorithm 1 did with it.
+// One line per patch: what Algorithm 1 did with it, and the pose graph solve it triggered.
 void writeAlignmentsCsv(const std::filesystem::path& path,
                         const std::vector<align::AlignmentRecord>& records) {
   io::writeFileAtomically(path, [&](std::ostream& out) {
     out << "robot,patch,reference_robot,reference_patch,outcome,icp_status,fitness,inlier_rmse_m,"
-           "correction_m,correction_deg,overlap_m3,time_s,map_thread_time_s\n";
+           "correction_m,correction_deg,overlap_m3,time_s,map_thread_time_s,graph_solve_s,"
+           "patches_moved\n";
     for (const align::AlignmentRecord& r : records) {
       const double angle_deg =
           Eigen::AngleAxisd(r.T_correction.linear()).angle() * 180.0 / 3.14159265358979323846;
       char line[320];
-      std::snprintf(line, sizeof(line), "%u,%u,%s,%s,%s,%s,%.4f,%.5f,%.4f,%.3f,%.2f,%.4f,%.5f\n",
+      std::snprintf(line, sizeof(line), "%u,%u,%s,%s,%s,%s,%.4f,%.5f,%.4f,%.3f,%.2f,%.4f,%.5f,%.5f,%zu\n",
                     r.candidate.robot, r.candidate.patch,
                     r.reference ? std::to_string(r.reference->key.robot).c_str() : "",
                     r.reference ? std::to_string(r.reference->key.patch).c_str() : "",
                     align::toString(r.outcome), r.reference ? align::toString(r.icp.status) : "",
                     r.icp.fitness, r.icp.inlier_rmse_m, r.T_correction.translation().norm(),
                     angle_deg, r.reference ? r.reference->overlap_m3 : 0.0, r.compute_time_s,
-                    r.map_thread_time_s);
+                    r.map_thread_time_s, r.graph_solve.time_s, r.moved_patches.size());
       out << line;
     }
   });
