@@ -206,6 +206,17 @@ int runMap(const MapOptions& o) {
   return 0;
 }
 
+// The drifting odometry's two main errors (sim::OdometryConfig).
+void addOdometryOptions(CLI::App& cmd, double& drift_percent, double& yaw_walk_deg_per_sqrt_m) {
+  cmd.add_option("--drift", drift_percent, "Odometry scale drift, percent of distance")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  cmd.add_option("--yaw-walk", yaw_walk_deg_per_sqrt_m,
+                 "Odometry heading random walk, degrees per square root of metre")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+}
+
 struct SimOptions {
   std::string world = "carpark";
   std::uint64_t seed = 1;
@@ -213,7 +224,8 @@ struct SimOptions {
   std::string route = "loop";
   int laps = 1;
   bool true_poses = false;
-  double drift_percent = 1.0;
+  double drift_percent = sim::OdometryConfig{}.drift_percent;
+  double yaw_walk_deg_per_sqrt_m = sim::OdometryConfig{}.yaw_walk_deg_per_sqrt_m;
   bool align = false;
   float voxel_m = 0.05f;
   float truncation_m = 0.5f;
@@ -241,12 +253,12 @@ void addSimCommand(CLI::App& app, SimOptions& o) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   sim->add_flag("--true-poses", o.true_poses, "Map with ground-truth poses instead of odometry");
-  sim->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
-      ->check(CLI::Range(0.0, 50.0))
-      ->capture_default_str();
-  sim->add_flag("--align", o.align,
-                "Align and fuse every terminated patch (Algorithm 1) in a background thread; "
-                "writes the corrected trajectories and alignments.csv");
+  addOdometryOptions(*sim, o.drift_percent, o.yaw_walk_deg_per_sqrt_m);
+  sim->add_flag(
+      "--align", o.align,
+      "Align and fuse every terminated patch (Algorithm 1 and a pose graph) in a background "
+      "thread; "
+      "writes the corrected trajectories and alignments.csv");
   sim->add_option("--voxel", o.voxel_m, "Voxel size in metres")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -270,6 +282,7 @@ int runSim(const SimOptions& o) {
   config.map_with_true_poses = o.true_poses;
   config.saved_frames = o.save_frames;
   config.odometry.drift_percent = o.drift_percent;
+  config.odometry.yaw_walk_deg_per_sqrt_m = o.yaw_walk_deg_per_sqrt_m;
   config.align_patches = o.align;
   config.map.voxel_size_m = o.voxel_m;
   config.map.integrator.truncation_m = o.truncation_m;
@@ -365,13 +378,7 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
   cmd->add_flag("--posterior", o.posterior,
                 "With --align: the paper's posterior correction only (the map is corrected, the "
                 "robot plans with its odometry pose)");
-  cmd->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
-      ->check(CLI::Range(0.0, 50.0))
-      ->capture_default_str();
-  cmd->add_option("--yaw-walk", o.yaw_walk_deg_per_sqrt_m,
-                  "Odometry heading random walk, degrees per square root of metre")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
+  addOdometryOptions(*cmd, o.drift_percent, o.yaw_walk_deg_per_sqrt_m);
   cmd->add_option("--stop-coverage", o.stop_coverage, "Grid coverage that ends the mission")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
@@ -489,13 +496,7 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
   cmd->add_option("--seeds", o.seeds, "Seeds of the noise and the odometry, one run each")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--drift", o.drift_percent, "Odometry scale drift, percent of distance")
-      ->check(CLI::Range(0.0, 50.0))
-      ->capture_default_str();
-  cmd->add_option("--yaw-walk", o.yaw_walk_deg_per_sqrt_m,
-                  "Odometry heading random walk, degrees per square root of metre")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
+  addOdometryOptions(*cmd, o.drift_percent, o.yaw_walk_deg_per_sqrt_m);
   cmd->add_option("--robots", o.robots, "Robots driving the route")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
