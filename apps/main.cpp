@@ -254,11 +254,9 @@ void addSimCommand(CLI::App& app, SimOptions& o) {
       ->capture_default_str();
   sim->add_flag("--true-poses", o.true_poses, "Map with ground-truth poses instead of odometry");
   addOdometryOptions(*sim, o.drift_percent, o.yaw_walk_deg_per_sqrt_m);
-  sim->add_flag(
-      "--align", o.align,
-      "Align and fuse every terminated patch (Algorithm 1 and a pose graph) in a background "
-      "thread; "
-      "writes the corrected trajectories and alignments.csv");
+  sim->add_flag("--align", o.align,
+                "Align and fuse every terminated patch (Algorithm 1 and a pose graph) in a "
+                "background thread; writes the corrected trajectories and alignments.csv");
   sim->add_option("--voxel", o.voxel_m, "Voxel size in metres")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
