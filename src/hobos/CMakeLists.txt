@@ -18,7 +18,6 @@ if(TARGET hobos_plan AND NOT "${OMPL_INCLUDE_DIRS}" STREQUAL "")
   endif()
 endif()
 hobos_add_layer(explore DEPS hobos::plan PRIVATE PkgConfig::ZSTD)
-hobos_add_layer(agent DEPS hobos::explore hobos::align)
 # HOBOSnet: uses only core; protobuf and libsodium stay private to its codec.
 hobos_add_layer(net DEPS hobos::core PRIVATE protobuf::libprotobuf PkgConfig::SODIUM)
 # protoc names the schema net/hobosnet.proto (relative to this folder): generating under
@@ -28,11 +27,15 @@ protobuf_generate(TARGET hobos_net LANGUAGE cpp
                   PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/net/hobosnet.proto)
 target_include_directories(hobos_net PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_BINARY_DIR}/generated/hobos)
+# HOBOSnet over a simulated radio (a link model and the caller's clock): no I/O, in the layer.
+target_sources(hobos_net PRIVATE net/transport/radio_transport.cpp)
 # HOBOSnet's real transport (Boost.Asio sockets), apart so that the state machine has none.
 add_library(hobos_net_transport net/transport/asio_transport.cpp)
 add_library(hobos::net_transport ALIAS hobos_net_transport)
 target_link_libraries(hobos_net_transport PUBLIC hobos::net Boost::headers Threads::Threads)
 hobos_warnings(hobos_net_transport)
+# The agent carries its messages over HOBOSnet (agent/fleet_link.h).
+hobos_add_layer(agent DEPS hobos::explore hobos::align hobos::net)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)

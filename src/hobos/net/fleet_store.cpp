@@ -62,23 +62,23 @@ std::map<RobotId, std::vector<FleetItemKey>> FleetStore::takeRequests(
   std::map<RobotId, std::vector<FleetItemKey>> requests;
   const std::set<RobotId> in_reach(connected.begin(), connected.end());
   auto stalled = [&](const Wanted& w) {
-    if (w.asked == 0 || !in_reach.contains(w.asked)) return true;
-    const PeerKnowledge& source = peers_[w.asked];
+    if (!w.asked || !in_reach.contains(*w.asked)) return true;
+    const PeerKnowledge& source = peers_[*w.asked];
     return now_s - std::max(w.asked_s, source.last_item_s) >= timeout_s;
   };
-  RobotId group_source = 0;  // the versions of one item go to one peer
+  std::optional<RobotId> group_source;  // the versions of one item go to one peer
   FleetItemKey group{};
   for (auto& [key, w] : wanted_) {
     const bool same_group = key.origin == group.origin && key.item == group.item;
-    if (!same_group) group_source = 0;
+    if (!same_group) group_source.reset();
     group = key;
     if (!stalled(w)) {
       group_source = w.asked;
       continue;
     }
-    RobotId source = 0;
-    if (same_group && group_source != 0 && w.sources.contains(group_source) &&
-        peers_[group_source].summary_received) {
+    std::optional<RobotId> source;
+    if (same_group && group_source && w.sources.contains(*group_source) &&
+        peers_[*group_source].summary_received) {
       source = group_source;
     } else {
       // The peer in reach with the fewest keys asked of it in this round, preferring one
@@ -93,8 +93,8 @@ std::map<RobotId, std::vector<FleetItemKey>> FleetStore::takeRequests(
         }
       }
     }
-    if (source == 0) continue;
-    requests[source].push_back(key);
+    if (!source) continue;
+    requests[*source].push_back(key);
     w.asked = source;
     w.asked_s = now_s;
     group_source = source;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -71,8 +72,8 @@ class FleetStore {
     std::set<FleetItemKey> requested_set;
   };
   struct Wanted {
-    std::set<RobotId> sources;  // peers that offered it
-    RobotId asked = 0;          // the peer it was asked of (0: none yet)
+    std::set<RobotId> sources;     // peers that offered it
+    std::optional<RobotId> asked;  // the peer it was asked of (none yet); robot 0 is a robot
     double asked_s = -1e300;
   };
   [[nodiscard]] bool mayTravel(const FleetItem& item) const {

@@ -351,6 +351,7 @@ void HobosNetNode::sendPositions(double now_s, Actions& out) {
     const std::size_t before = stats_.bytes_sent;
     sendTo(peer, PositionUpdate{position_sequence_, position_payload_}, out);
     ++stats_.positions_sent;
+    stats_.position_bytes_sent += stats_.bytes_sent - before;
     fleet_credit_bytes_ -= double(stats_.bytes_sent - before);  // positions count, never wait
   }
 }
@@ -393,6 +394,7 @@ void HobosNetNode::sendFleetItems(double now_s, Actions& out) {
       const std::size_t before = stats_.bytes_sent;
       sendTo(peer, *item, out);
       ++stats_.fleet_items_sent;
+      stats_.fleet_item_bytes_sent += stats_.bytes_sent - before;
       fleet_credit_bytes_ -= double(stats_.bytes_sent - before);
       progress = true;
     }

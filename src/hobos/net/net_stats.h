@@ -24,11 +24,13 @@ struct NetStats {
   std::uint64_t queue_expired = 0;        // stored messages whose TTL ran out
   std::uint64_t resends = 0;              // messages sent again after resend_after_s
   std::uint64_t fleet_items_sent = 0;
+  std::uint64_t fleet_item_bytes_sent = 0;  // their frames (within bytes_sent)
   std::uint64_t fleet_items_requested = 0;  // keys asked of peers (again after a timeout)
   std::uint64_t fleet_items_received = 0;   // new items
   std::uint64_t fleet_duplicates = 0;       // items received that were held already
   std::uint64_t positions_sent = 0;
-  std::uint64_t positions_stale = 0;  // older than the latest one delivered
+  std::uint64_t position_bytes_sent = 0;  // their frames (within bytes_sent)
+  std::uint64_t positions_stale = 0;      // older than the latest one delivered
 
   [[nodiscard]] std::uint64_t dropped(FrameDrop reason) const {
     return frames_dropped[static_cast<std::size_t>(reason)];
