@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "hobos/core/error.h"
 #include "hobos/manifold/patch_update.h"
 
 namespace hobos::manifold {
@@ -47,6 +48,20 @@ TEST(WireFormat, PatchUpdateHeaderAndDeltaHeaderAreStable) {
   EXPECT_EQ(decoded.lifetime.frames, 5u);
   EXPECT_TRUE(decoded.T_world_patch.isApprox(T_world_patch));
   EXPECT_FLOAT_EQ(decoded.delta.voxel_size_m, 0.05f);
+}
+
+TEST(WireFormat, PatchUpdateKeyIsReadFromTheCheckedHeaderAlone) {
+  Patch patch(PatchKey{4, 11}, Transform::Identity(), 0.05f);
+  const auto bytes = encodePatchUpdate(makePatchUpdate(patch, 0));
+  EXPECT_EQ(decodePatchUpdateKey(bytes), (PatchKey{4, 11}));
+  EXPECT_EQ(decodePatchUpdateKey(std::span(bytes).first(140)), (PatchKey{4, 11}));  // header
+  std::vector<std::uint8_t> damaged = bytes;
+  damaged[12] ^= 1;  // the patch id: the header checksum no longer matches
+  EXPECT_THROW((void)decodePatchUpdateKey(damaged), InputError);
+  EXPECT_THROW((void)decodePatchUpdateKey(std::span(bytes).first(139)), InputError);
+  damaged = bytes;
+  damaged[0] = 'X';
+  EXPECT_THROW((void)decodePatchUpdateKey(damaged), InputError);
 }
 
 }  // namespace

@@ -35,6 +35,22 @@ std::vector<std::uint8_t> encodePatchUpdate(const PatchUpdate& update) {
   return std::move(out.bytes());
 }
 
+PatchKey decodePatchUpdateKey(std::span<const std::uint8_t> bytes, const std::string& source) {
+  ByteReader in(bytes, source);
+  in.expectMagic(kMagic, "HOBOS patch update");
+  if (const auto version = in.get<std::uint16_t>("version"); version != kVersion)
+    in.fail("unsupported patch update version " + std::to_string(version));
+  (void)in.get<std::uint16_t>("flags");
+  PatchKey key;
+  key.robot = in.get<std::uint32_t>("robot id");
+  key.patch = in.get<std::uint32_t>("patch id");
+  (void)in.take(12 * sizeof(double) + 2 * sizeof(double) + sizeof(std::uint64_t), "header");
+  const std::size_t header_bytes = in.offset();
+  if (in.get<std::uint32_t>("header checksum") != crc32(bytes.first(header_bytes)))
+    in.fail("header checksum mismatch");
+  return key;
+}
+
 PatchUpdate decodePatchUpdate(std::span<const std::uint8_t> bytes, const std::string& source) {
   ByteReader in(bytes, source);
   in.expectMagic(kMagic, "HOBOS patch update");

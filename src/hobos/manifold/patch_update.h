@@ -27,6 +27,10 @@ struct PatchUpdate {
 [[nodiscard]] PatchUpdate makePatchUpdate(const Patch& patch, std::uint64_t since_generation);
 
 [[nodiscard]] std::vector<std::uint8_t> encodePatchUpdate(const PatchUpdate& update);
+// The key of an encoded update, from its header alone (checked with its checksum), without
+// decoding the TSDF delta. Throws InputError naming `source` on corrupt or truncated bytes.
+[[nodiscard]] PatchKey decodePatchUpdateKey(std::span<const std::uint8_t> bytes,
+                                            const std::string& source = "patch update");
 // Throws InputError naming `source` on corrupt or truncated bytes.
 [[nodiscard]] PatchUpdate decodePatchUpdate(std::span<const std::uint8_t> bytes,
                                             const std::string& source = "patch update");
