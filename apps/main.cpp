@@ -335,6 +335,8 @@ struct ExploreOptions {
   double stop_coverage = 0.9;
   double max_time_s = 900.0;
   double beta = 0.25;
+  std::string radio = "ideal";
+  bool measure_whole_patches = false;
   fs::path out = "hobos-explore";
 };
 
@@ -389,6 +391,14 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
   cmd->add_option("--beta", o.beta, "Eq. (5)'s weight of the path length, 1/m")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--radio", o.radio,
+                  "How HOBOSnet's frames travel: ideal (every link up, no limit, delay or loss) "
+                  "or range (the simulated radio: range, walls, bandwidth, latency, loss)")
+      ->check(CLI::IsMember({"ideal", "range"}))
+      ->capture_default_str();
+  cmd->add_flag("--measure-whole-patches", o.measure_whole_patches,
+                "Also encode each sent patch whole, to compare with its delta updates "
+                "(metrics.json: patch_updates)");
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -415,11 +425,14 @@ int runExplore(const ExploreOptions& o) {
   config.agent.planner = o.planner == "ompl-lazy-prm-star" ? agent::PlannerKind::kOmplLazyPrm
                          : o.planner == "grid-astar"       ? agent::PlannerKind::kGridAStar
                                                            : agent::PlannerKind::kLazyPrmStar;
-  std::printf("world %s: box %.1f x %.1f x %.1f m, %d robot(s), strategy %s, %s marking\n",
-              world.name.c_str(), world.explore_box.max.x() - world.explore_box.min.x(),
-              world.explore_box.max.y() - world.explore_box.min.y(),
-              world.explore_box.max.z() - world.explore_box.min.z(), o.robots, o.strategy.c_str(),
-              o.marking.c_str());
+  config.radio = o.radio == "range" ? mission::RadioMode::kRange : mission::RadioMode::kIdeal;
+  config.measure_whole_patches = o.measure_whole_patches;
+  std::printf(
+      "world %s: box %.1f x %.1f x %.1f m, %d robot(s), strategy %s, %s marking, %s radio\n",
+      world.name.c_str(), world.explore_box.max.x() - world.explore_box.min.x(),
+      world.explore_box.max.y() - world.explore_box.min.y(),
+      world.explore_box.max.z() - world.explore_box.min.z(), o.robots, o.strategy.c_str(),
+      o.marking.c_str(), o.radio.c_str());
   ProgressBar bar("exploring");
   const auto target = std::size_t(std::lround(1000 * o.stop_coverage));
   const mission::ExploreMissionResult result =
@@ -434,6 +447,11 @@ int runExplore(const ExploreOptions& o) {
                 run.name.c_str(), run.distance_m, run.views_planned, median, max,
                 run.collided ? ", collided" : "",
                 run.done_reason.empty() ? "" : (", stopped: " + run.done_reason).c_str());
+    if (run.network && result.sim_time_s > 0.0)
+      std::printf("  HOBOSnet: %.0f frames/min, %.1f kB/min sent; %llu fleet items received\n",
+                  double(run.network->node.frames_sent) * 60.0 / result.sim_time_s,
+                  double(run.network->node.bytes_sent) * 60.0 / result.sim_time_s / 1000.0,
+                  static_cast<unsigned long long>(run.network->node.fleet_items_received));
   }
   const mission::CoverageSample last =
       result.coverage.empty() ? mission::CoverageSample{} : result.coverage.back();

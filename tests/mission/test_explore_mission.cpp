@@ -66,6 +66,94 @@ TEST(ExploreMission, TwoRobotsCoverASmallRoom) {
     EXPECT_GE(r.coverage[i].grid, r.coverage[i - 1].grid);
 }
 
+// HOBOSnet over ideal links hands every agent the same messages at the same steps as the
+// in-process link: the missions are identical, to the bit.
+TEST(ExploreMission, IdealRadioGivesTheInProcessResultsExactly) {
+  ExploreMissionConfig config = smallConfig(2);
+  config.radio = RadioMode::kInProcess;
+  const ExploreMissionResult direct = runExploreMission(pillarRoom(), config);
+  config.radio = RadioMode::kIdeal;
+  const ExploreMissionResult ideal = runExploreMission(pillarRoom(), config);
+  EXPECT_EQ(ideal.end_reason, direct.end_reason);
+  EXPECT_EQ(ideal.stop_time_s, direct.stop_time_s);
+  ASSERT_EQ(ideal.coverage.size(), direct.coverage.size());
+  for (std::size_t k = 0; k < direct.coverage.size(); ++k) {
+    EXPECT_EQ(ideal.coverage[k].grid, direct.coverage[k].grid) << k;
+    EXPECT_EQ(ideal.coverage[k].truth, direct.coverage[k].truth) << k;
+  }
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(ideal.messages[k], direct.messages[k]);
+  EXPECT_EQ(ideal.message_bytes, direct.message_bytes);
+  ASSERT_EQ(ideal.robots.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const ExplorerRun& a = ideal.robots[i];
+    const ExplorerRun& b = direct.robots[i];
+    EXPECT_EQ(a.distance_m, b.distance_m) << i;
+    EXPECT_EQ(a.views_planned, b.views_planned) << i;
+    ASSERT_EQ(a.true_trajectory.size(), b.true_trajectory.size());
+    for (std::size_t k = 0; k < a.true_trajectory.size(); k += 50)
+      EXPECT_TRUE(a.true_trajectory[k].T_world_robot.matrix() ==
+                  b.true_trajectory[k].T_world_robot.matrix())
+          << i << " " << k;
+    // Its whole map (own patches and the public ones received), vertex for vertex.
+    ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size()) << i;
+    EXPECT_TRUE(a.mesh.vertices == b.mesh.vertices) << i;
+    EXPECT_FALSE(b.network.has_value());
+    ASSERT_TRUE(a.network.has_value());
+    // Every patch version and grid of the other robot arrived, once.
+    const NetworkRun& mine = *a.network;
+    const NetworkRun& theirs = *ideal.robots[1 - i].network;
+    EXPECT_EQ(mine.link.patch_versions_received, theirs.link.patch_versions_published) << i;
+    EXPECT_EQ(mine.link.grids_received, theirs.link.grids_published) << i;
+    EXPECT_EQ(mine.link.duplicates, 0u);
+    EXPECT_EQ(mine.node.fleet_duplicates, 0u);
+    EXPECT_EQ(mine.radio.frames_lost, 0u);
+    EXPECT_GT(mine.link.patch_versions_published, 0u);
+  }
+  EXPECT_EQ(ideal.robots[0].network->link.patch_bytes_published +
+                ideal.robots[1].network->link.patch_bytes_published,
+            ideal.patches.update_bytes);
+}
+
+// The simulated radio with walls that stop it (60 dB per surface): the robots lose each other
+// when the wall or the pillar is between them. The mission replays exactly for a seed, and
+// nothing reaches an agent twice.
+TEST(ExploreMission, RangeRadioReplaysExactlyAndDeliversNothingTwice) {
+  ExploreMissionConfig config = smallConfig(2);
+  config.radio = RadioMode::kRange;
+  config.radio_model.surface_loss_db = 60.0;
+  config.max_time_s = 120.0;
+  const ExploreMissionResult first = runExploreMission(pillarRoom(), config);
+  const ExploreMissionResult again = runExploreMission(pillarRoom(), config);
+  std::printf("  range radio: %s after %.1f s, grid %.3f\n", first.end_reason.c_str(),
+              first.sim_time_s, first.coverage.back().grid);
+  EXPECT_EQ(first.stop_time_s, again.stop_time_s);
+  EXPECT_EQ(first.coverage.back().grid, again.coverage.back().grid);
+  std::uint64_t lost = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const NetworkRun& a = *first.robots[i].network;
+    const NetworkRun& b = *again.robots[i].network;
+    std::printf("  robot %zu: %llu frames (%llu bytes) sent, %llu lost, %llu patch versions in\n",
+                i, (unsigned long long)a.node.frames_sent, (unsigned long long)a.node.bytes_sent,
+                (unsigned long long)a.radio.frames_lost,
+                (unsigned long long)a.link.patch_versions_received);
+    EXPECT_EQ(a.node.frames_sent, b.node.frames_sent) << i;
+    EXPECT_EQ(a.node.bytes_sent, b.node.bytes_sent) << i;
+    EXPECT_EQ(a.radio.frames_received, b.radio.frames_received) << i;
+    EXPECT_EQ(a.radio.frames_lost, b.radio.frames_lost) << i;
+    EXPECT_EQ(a.radio.airtime_s, b.radio.airtime_s) << i;
+    EXPECT_EQ(a.link.patch_versions_received, b.link.patch_versions_received) << i;
+    EXPECT_TRUE(first.robots[i].mesh.vertices == again.robots[i].mesh.vertices) << i;
+    const NetworkRun& theirs = *first.robots[1 - i].network;
+    EXPECT_LE(a.link.patch_versions_received + a.versions_waiting,
+              theirs.link.patch_versions_published);
+    EXPECT_EQ(a.link.duplicates, 0u);
+    EXPECT_EQ(a.node.fleet_duplicates, 0u);
+    EXPECT_EQ(first.robots[i].dropped_messages, 0u);
+    lost += a.radio.frames_lost;
+  }
+  EXPECT_GT(lost, 0u);  // the robots did lose each other
+}
+
 TEST(ExploreMission, NearestFrontierBaselineAlsoCovers) {
   ExploreMissionConfig config = smallConfig(1);
   config.agent.nbv.strategy = explore::ExploreStrategy::kNearestFrontier;

@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <set>
 
 #include "hobos/core/error.h"
 #include "hobos/explore/cell_status.h"
 #include "hobos/explore/sensor_marking.h"
 #include "hobos/io/world_file.h"
+#include "hobos/manifold/patch_update.h"
+#include "hobos/sim/counter_rng.h"
 #include "hobos/sim/mesh_distance.h"
 #include "hobos/sim/ray_caster.h"
 #include "hobos/sim/sim_clock.h"
@@ -72,7 +76,85 @@ std::vector<sim::RobotStart> randomStarts(const sim::World& world, const sim::Ra
   return starts;
 }
 
+// The simulator's radio as the transport's link model: links recomputed from the robots' true
+// antenna positions (RadioModel::update), losses from its deterministic draws.
+class SimRadioLinks final : public net::RadioLinks {
+ public:
+  explicit SimRadioLinks(const sim::RadioModel& model) : model_(model) {}
+  [[nodiscard]] net::RadioHop hop(std::size_t from, std::size_t to) const override {
+    const sim::RadioLink& link = model_.link(RobotId(from), RobotId(to));
+    return {link.up, link.bandwidth_bps, link.latency_s};
+  }
+  [[nodiscard]] bool packetThrough(std::size_t from, std::size_t to,
+                                   std::uint64_t index) const override {
+    return model_.deliver(RobotId(from), RobotId(to), index);
+  }
+
+ private:
+  const sim::RadioModel& model_;
+};
+
+// The simulated fleet's key, from the mission's seed (every robot holds it).
+net::FleetAuthKey fleetKey(std::uint64_t seed) {
+  std::array<std::uint8_t, net::FleetAuthKey::kBytes> bytes{};
+  for (std::size_t k = 0; k < bytes.size(); ++k)
+    bytes[k] = std::uint8_t(sim::counterBits(sim::streamKey(seed, 0x4B4559), k) & 0xFF);
+  return net::FleetAuthKey::fromBytes(bytes);
+}
+
+// HOBOSnet for the mission's robots: node i is robot i, on the radio of `mode`.
+struct FleetNetwork {
+  sim::RadioModel model;
+  std::unique_ptr<net::RadioLinks> links;
+  std::unique_ptr<net::RadioTransport> transport;
+  std::vector<agent::FleetLink> agent_links;
+  sim::Rate state_rate;
+};
+
+std::unique_ptr<FleetNetwork> makeFleetNetwork(const ExploreMissionConfig& config,
+                                               const sim::SimClock& clock) {
+  auto network = std::make_unique<FleetNetwork>(
+      FleetNetwork{sim::RadioModel(config.radio_model, config.robots, config.seed, clock.step_ns()),
+                   nullptr,
+                   nullptr,
+                   {},
+                   clock.rate(1.0 / config.state_period_s)});
+  net::NetConfig net_config = config.net;
+  net::RadioTransportConfig transport_config = config.radio_transport;
+  if (config.radio == RadioMode::kIdeal) {
+    network->links = std::make_unique<net::IdealRadioLinks>();
+    net_config.tick_budget_bytes = std::numeric_limits<std::size_t>::max() / 2;  // no limit
+    transport_config.broadcast_bandwidth_bps = std::numeric_limits<double>::infinity();
+  } else {
+    network->links = std::make_unique<SimRadioLinks>(network->model);
+  }
+  net_config.fleet_robots.clear();
+  for (int i = 0; i < config.robots; ++i) net_config.fleet_robots.push_back(RobotId(i));
+  const net::FleetAuthKey key = fleetKey(config.seed);
+  std::vector<net::HobosNetNode> nodes;
+  for (int i = 0; i < config.robots; ++i) {
+    nodes.emplace_back(net_config, RobotId(i),
+                       net::NetAddress{"robot" + std::to_string(i), net_config.tcp_port}, key);
+    network->agent_links.emplace_back(RobotId(i));
+  }
+  network->transport =
+      std::make_unique<net::RadioTransport>(transport_config, std::move(nodes), *network->links);
+  return network;
+}
+
 }  // namespace
+
+const char* toString(RadioMode mode) {
+  switch (mode) {
+    case RadioMode::kIdeal:
+      return "ideal";
+    case RadioMode::kRange:
+      return "range";
+    case RadioMode::kInProcess:
+      return "in-process";
+  }
+  return "?";
+}
 
 bool ExploreMissionConfig::isValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
@@ -89,6 +171,14 @@ bool ExploreMissionConfig::isValid(std::string* error) const {
   if (!camera.isValid(&inner)) return fail("camera: " + inner);
   if (!robot.isValid(&inner)) return fail("robot: " + inner);
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
+  if (radio != RadioMode::kInProcess) {
+    if (!radio_model.isValid(&inner)) return fail(inner);
+    if (!net.isValid(&inner)) return fail(inner);
+    if (!radio_transport.isValid(&inner)) return fail(inner);
+    if (!(state_period_s > 0.0) || !std::isfinite(state_period_s))
+      return fail("state_period_s must be > 0");
+    if (!std::isfinite(antenna_height_m)) return fail("antenna_height_m must be finite");
+  }
   return true;
 }
 
@@ -185,13 +275,65 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
   const double dt = clock.step_s();
   std::vector<agent::AgentMessage> in_flight;
   std::vector<DepthImage> depths(robots.size());
+  result.radio = config.radio;
+  const std::unique_ptr<FleetNetwork> network =
+      config.radio == RadioMode::kInProcess ? nullptr : makeFleetNetwork(config, clock);
+  std::vector<Vec3d> antennas_world(robots.size());
+  const auto updateRadio = [&] {
+    if (config.radio != RadioMode::kRange) return;
+    for (std::size_t i = 0; i < robots.size(); ++i)
+      antennas_world[i] = robots[i].body.T_world_base() * Vec3d(0, 0, config.antenna_height_m);
+    network->model.update(clock.tick(), antennas_world, caster);
+  };
+  if (network) {
+    // The robots find each other (the first discovery turn) before the first step.
+    updateRadio();
+    network->transport->tick(clock.now_s());
+  }
+  std::set<PatchKey> patches_sent;
+  const auto recordPatchUpdate = [&](const agent::ExplorerAgent& a, const agent::AgentMessage& m) {
+    PatchTraffic& traffic = result.patches;
+    ++traffic.updates;
+    traffic.update_bytes += m.payload.size();
+    const PatchKey key = manifold::decodePatchUpdateKey(m.payload, "own patch update");
+    if (patches_sent.insert(key).second) ++traffic.patches;
+    const manifold::Patch* patch = a.map().privateMap().find(key);
+    if (patch == nullptr) return;
+    // A block: its index (3 x i32) and its voxels (f32 distance, f32 weight), as the codec
+    // writes them before compression (tsdf/delta_codec.h).
+    traffic.raw_bytes += patch->tsdf.numBlocks() *
+                         (3 * sizeof(std::int32_t) + tsdf::kVoxelsPerBlock * 2 * sizeof(float));
+    if (config.measure_whole_patches)
+      traffic.whole_bytes +=
+          manifold::encodePatchUpdate(manifold::makePatchUpdate(*patch, 0)).size();
+  };
   while (true) {
     const double now = clock.now_s();
-    // Deliver what was sent during the last step (ideal link: everything, to everyone).
+    // What was sent during the last step, counted once.
     for (const agent::AgentMessage& m : in_flight) {
       ++result.messages[std::size_t(m.kind)];
       result.message_bytes += m.payload.size();
-      for (Robot& r : robots) r.agent->onMessage(m);
+    }
+    if (!network) {
+      // In process: everything, to everyone.
+      for (const agent::AgentMessage& m : in_flight)
+        for (Robot& r : robots) r.agent->onMessage(m);
+    } else {
+      // Over HOBOSnet: what reached each robot by now.
+      updateRadio();
+      network->transport->advanceTo(now);
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        agent::FleetLink& link = network->agent_links[i];
+        for (const net::NetAction& action : network->transport->takeDelivered(i))
+          link.receive(action, now);
+        std::vector<agent::AgentMessage> received = link.takeReceived();
+        // In the order the in-process link hands them (by sender; each sender's in order).
+        std::stable_sort(received.begin(), received.end(),
+                         [](const agent::AgentMessage& a, const agent::AgentMessage& b) {
+                           return a.sender < b.sender;
+                         });
+        for (const agent::AgentMessage& m : received) robots[i].agent->onMessage(m);
+      }
     }
     in_flight.clear();
     for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -226,12 +368,29 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       const sim::Velocity command = run.collided ? sim::Velocity{} : r.agent->step(now);
       for (std::size_t k = views_before; k < r.agent->nbvLog().size(); ++k)
         run.nbv_times_s.push_back(r.agent->nbvLog()[k].result.total_time_s);
-      for (agent::AgentMessage& m : r.agent->takeOutbox()) in_flight.push_back(std::move(m));
+      for (agent::AgentMessage& m : r.agent->takeOutbox()) {
+        if (m.kind == agent::MessageKind::kPatch) recordPatchUpdate(*r.agent, m);
+        if (network) network->agent_links[i].publish(m, network->transport->node(i));
+        in_flight.push_back(std::move(m));
+      }
       all_done = all_done && (r.agent->done() || run.collided);
       const sim::StepResult step = r.body.step(dt, command, caster);
       r.odometry.update(step.delta);
       run.distance_m += step.distance_m;
       run.collided = run.collided || step.collided;
+    }
+    if (network) {
+      // The HOBOS paper's state update (general info) to the fleet, then every node's tick:
+      // discovery, store-carry-forward, positions, fleet data (on ideal links all of it
+      // arrives now, for the next step).
+      if (network->state_rate.due(clock.tick()))
+        for (std::size_t i = 0; i < robots.size(); ++i) {
+          const sim::Pose2d estimate = robots[i].odometry.estimate();
+          const Vec3d position(estimate.x_m, estimate.y_m, robots[i].body.config().floor_z_m);
+          network->transport->handle(
+              i, network->transport->node(i).broadcastState({position, now}, now), now);
+        }
+      network->transport->tick(now);
     }
     clock.advance();
     if (coverage_rate.due(clock.tick()) || all_done) {
@@ -263,6 +422,10 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     const agent::ExplorerAgent& a = *robots[i].agent;
     run.done_reason = a.doneReason();
     run.dropped_messages = a.droppedMessages();
+    if (network)
+      run.network =
+          NetworkRun{network->transport->node(i).stats(), network->transport->traffic(i),
+                     network->agent_links[i].stats(), network->agent_links[i].versionsWaiting()};
     for (const agent::NbvRecord& r : a.nbvLog())
       (r.result.found ? run.views_planned : run.views_failed)++;
     run.mesh = a.map().mesh();

@@ -1,7 +1,9 @@
 #pragma once
 // The exploration mission of paper 000, Section V-C: N robots explore the world's box
 // together, each running its own ExplorerAgent on what its sensors and odometry give it and
-// what the others send (over an ideal in-process link for now), until the team's grid
+// what the others send over HOBOSnet (the HOBOS paper's delay-tolerant protocol, carried by a
+// simulated radio on the simulation clock: ideal links, or the simulator's link model with
+// range, walls, bandwidth, latency and loss), until the team's grid
 // coverage reaches the stop level (paper: 90%) or a time limit. Coverage is measured two
 // ways: as the grids count it (the paper's metric: explored cells of the box), and against
 // ground truth (the part of the box's observable cells, those not inside solid objects,
@@ -10,18 +12,38 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hobos/agent/explorer_agent.h"
+#include "hobos/agent/fleet_link.h"
 #include "hobos/core/mesh.h"
 #include "hobos/mission/sim_mission.h"
+#include "hobos/net/net_config.h"
+#include "hobos/net/net_stats.h"
+#include "hobos/net/transport/radio_transport.h"
 #include "hobos/sim/depth_camera.h"
 #include "hobos/sim/diff_drive.h"
 #include "hobos/sim/odometry.h"
+#include "hobos/sim/radio.h"
 #include "hobos/sim/world.h"
 
 namespace hobos::mission {
+
+// How the robots' messages travel.
+enum class RadioMode : std::uint8_t {
+  // HOBOSnet over links that are always up, without bandwidth limit, delay or loss: every
+  // message reaches every robot at the step it was sent, through the whole protocol.
+  kIdeal,
+  // HOBOSnet over the simulator's radio (sim/radio.h): range, walls, bandwidth, latency, loss.
+  kRange,
+  // No network: each message handed to every other agent at the next step (the reference
+  // that kIdeal must reproduce).
+  kInProcess,
+};
+
+[[nodiscard]] const char* toString(RadioMode mode);
 
 struct ExploreMissionConfig {
   int robots = 3;
@@ -41,7 +63,37 @@ struct ExploreMissionConfig {
   sim::DiffDriveConfig robot;
   sim::OdometryConfig odometry;
   double coverage_period_s = 1.0;
+  RadioMode radio = RadioMode::kIdeal;
+  sim::RadioConfig radio_model;  // kRange: the link budget (defaults: sim/radio.h)
+  // Every robot's HOBOSnet node (fleet_robots is set to the mission's robots; kIdeal lifts
+  // the tick budget, the links having no bandwidth limit).
+  net::NetConfig net;
+  net::RadioTransportConfig radio_transport;  // broadcast bandwidth: kRange's slowest rate
+  double antenna_height_m = 0.5;              // above the floor
+  // The HOBOS paper's state update: each robot's general info to the fleet this often. It
+  // also starts the discovery that finds robots again after a partition.
+  double state_period_s = 5.0;
+  // Also encodes, at each patch update sent, the whole patch (since generation 0), to compare
+  // the delta updates with sending whole patches (ExploreMissionResult::patches).
+  bool measure_whole_patches = false;
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+// One robot's traffic over HOBOSnet (kIdeal and kRange).
+struct NetworkRun {
+  net::NetStats node;                // the protocol's counters
+  net::RadioTrafficStats radio;      // its radio's (frames on the air, lost, airtime)
+  agent::FleetLinkStats link;        // the agent's messages, by kind
+  std::size_t versions_waiting = 0;  // patch versions received early, at the end
+};
+
+// The patch updates the robots sent (paper 000, Section IV-B: only the changed voxels).
+struct PatchTraffic {
+  std::size_t patches = 0;       // distinct patches sent
+  std::size_t updates = 0;       // updates sent (a patch fused or aligned later: again)
+  std::size_t update_bytes = 0;  // their payloads: the blocks changed since the last update
+  std::size_t raw_bytes = 0;     // the whole patches' voxels at each update, uncompressed
+  std::size_t whole_bytes = 0;   // the whole patches at each update, encoded (measure only)
 };
 
 struct CoverageSample {
@@ -67,7 +119,8 @@ struct ExplorerRun {
   bool collided = false;
   std::string done_reason;  // empty while exploring
   std::size_t dropped_messages = 0;
-  TriangleMesh mesh;  // its whole map (private and public patches), world frame
+  std::optional<NetworkRun> network;  // none for RadioMode::kInProcess
+  TriangleMesh mesh;                  // its whole map (private and public patches), world frame
 };
 
 struct ExploreMissionResult {
@@ -82,6 +135,8 @@ struct ExploreMissionResult {
   std::size_t box_cells = 0, observable_cells = 0;
   std::size_t messages[4] = {0, 0, 0, 0};  // by agent::MessageKind
   std::size_t message_bytes = 0;
+  RadioMode radio = RadioMode::kIdeal;
+  PatchTraffic patches;
   TriangleMesh merged_mesh;  // every robot's private patches, coloured by robot
   MapAccuracy merged_map;    // its vertices against the world's surface
 };

@@ -17,6 +17,54 @@ std::pair<double, double> medianAndMax(std::vector<double> values) {
   return {values[values.size() / 2], values.back()};
 }
 
+namespace {
+
+// One robot's HOBOSnet traffic, with its rates per minute of simulated time.
+nlohmann::json networkJson(const NetworkRun& n, double sim_time_s) {
+  const double minutes = sim_time_s > 0.0 ? sim_time_s / 60.0 : 0.0;
+  const auto perMinute = [&](std::uint64_t count) {
+    return minutes > 0.0 ? double(count) / minutes : 0.0;
+  };
+  return {
+      {"frames_sent", n.node.frames_sent},
+      {"bytes_sent", n.node.bytes_sent},
+      {"frames_sent_per_min", perMinute(n.node.frames_sent)},
+      {"bytes_sent_per_min", perMinute(n.node.bytes_sent)},
+      {"frames_received", n.radio.frames_received},
+      {"bytes_received", n.radio.bytes_received},
+      {"frames_lost", n.radio.frames_lost},
+      {"packets_resent", n.radio.packets_resent},
+      {"airtime_s", n.radio.airtime_s},
+      {"frames_dropped", n.node.droppedTotal()},
+      {"discoveries", n.node.discoveries_proactive + n.node.discoveries_on_demand},
+      {"state_updates_originated", n.node.messages_originated},
+      {"state_updates_delivered", n.node.messages_delivered},
+      {"fleet_items_sent", n.node.fleet_items_sent},
+      {"fleet_item_bytes_sent", n.node.fleet_item_bytes_sent},
+      {"fleet_items_received", n.node.fleet_items_received},
+      {"fleet_items_received_again", n.node.fleet_duplicates},
+      {"positions_sent", n.node.positions_sent},
+      {"position_bytes_sent", n.node.position_bytes_sent},
+      {"published",
+       {{"patch_versions", n.link.patch_versions_published},
+        {"patch_bytes", n.link.patch_bytes_published},
+        {"grids", n.link.grids_published},
+        {"grid_bytes", n.link.grid_bytes_published},
+        {"positions", n.link.positions_published}}},
+      {"received",
+       {{"patch_versions", n.link.patch_versions_received},
+        {"patch_bytes", n.link.patch_bytes_received},
+        {"grids", n.link.grids_received},
+        {"grid_bytes", n.link.grid_bytes_received},
+        {"positions", n.link.positions_received},
+        {"rejected", n.link.rejected},
+        {"duplicates", n.link.duplicates},
+        {"versions_waiting", n.versions_waiting}}},
+  };
+}
+
+}  // namespace
+
 void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionResult& result,
                          const ExploreMissionConfig& config) {
   namespace fs = std::filesystem;
@@ -55,6 +103,8 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
                       {"stopped_because", run.done_reason},
                       {"dropped_messages", run.dropped_messages},
                       {"pose_error", pose_error},
+                      {"network", run.network ? networkJson(*run.network, result.sim_time_s)
+                                              : nlohmann::json(nullptr)},
                       {"alignment", alignment}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
@@ -88,6 +138,15 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
         {"grids", result.messages[std::size_t(agent::MessageKind::kGrid)]},
         {"positions", result.messages[std::size_t(agent::MessageKind::kPosition)]},
         {"bytes", result.message_bytes}}},
+      {"radio", toString(result.radio)},
+      {"patch_updates",
+       {{"patches", result.patches.patches},
+        {"updates", result.patches.updates},
+        {"update_bytes", result.patches.update_bytes},
+        {"whole_patch_raw_bytes", result.patches.raw_bytes},
+        {"whole_patch_encoded_bytes", config.measure_whole_patches
+                                          ? nlohmann::json(result.patches.whole_bytes)
+                                          : nlohmann::json(nullptr)}}},
       {"mapped_with", config.map_with_true_poses ? "true poses" : "odometry"},
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
