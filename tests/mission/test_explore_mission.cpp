@@ -152,6 +152,10 @@ TEST(ExploreMission, RangeRadioReplaysExactlyAndDeliversNothingTwice) {
     lost += a.radio.frames_lost;
   }
   EXPECT_GT(lost, 0u);  // the robots did lose each other
+  EXPECT_GT(first.partitioned_fraction, 0.0);
+  EXPECT_EQ(first.max_partitions, 2);
+  EXPECT_LT(first.links_up_fraction, 1.0);
+  EXPECT_EQ(first.links_up_fraction, again.links_up_fraction);
 }
 
 TEST(ExploreMission, NearestFrontierBaselineAlsoCovers) {

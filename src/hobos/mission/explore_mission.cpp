@@ -94,6 +94,29 @@ class SimRadioLinks final : public net::RadioLinks {
   const sim::RadioModel& model_;
 };
 
+// Groups of robots that reach each other, directly or through others, on the current links.
+int connectedGroups(const sim::RadioModel& model) {
+  const int n = model.robotCount();
+  std::vector<int> group(std::size_t(n), -1);
+  int groups = 0;
+  for (int start = 0; start < n; ++start) {
+    if (group[std::size_t(start)] >= 0) continue;
+    std::vector<int> stack{start};
+    group[std::size_t(start)] = groups;
+    while (!stack.empty()) {
+      const int a = stack.back();
+      stack.pop_back();
+      for (int b = 0; b < n; ++b)
+        if (group[std::size_t(b)] < 0 && model.connected(RobotId(a), RobotId(b))) {
+          group[std::size_t(b)] = groups;
+          stack.push_back(b);
+        }
+    }
+    ++groups;
+  }
+  return groups;
+}
+
 // The simulated fleet's key, from the mission's seed (every robot holds it).
 net::FleetAuthKey fleetKey(std::uint64_t seed) {
   std::array<std::uint8_t, net::FleetAuthKey::kBytes> bytes{};
@@ -279,11 +302,23 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
   const std::unique_ptr<FleetNetwork> network =
       config.radio == RadioMode::kInProcess ? nullptr : makeFleetNetwork(config, clock);
   std::vector<Vec3d> antennas_world(robots.size());
+  std::size_t radio_samples = 0, partitioned_samples = 0;
+  double links_up_sum = 0.0;
   const auto updateRadio = [&] {
     if (config.radio != RadioMode::kRange) return;
     for (std::size_t i = 0; i < robots.size(); ++i)
       antennas_world[i] = robots[i].body.T_world_base() * Vec3d(0, 0, config.antenna_height_m);
-    network->model.update(clock.tick(), antennas_world, caster);
+    if (!network->model.update(clock.tick(), antennas_world, caster)) return;
+    const int groups = connectedGroups(network->model);
+    const std::size_t n = robots.size();
+    std::size_t up = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        up += network->model.connected(RobotId(i), RobotId(j));
+    ++radio_samples;
+    links_up_sum += n > 1 ? double(up) / double(n * (n - 1) / 2) : 1.0;
+    partitioned_samples += groups > 1;
+    result.max_partitions = std::max(result.max_partitions, groups);
   };
   if (network) {
     // The robots find each other (the first discovery turn) before the first step.
@@ -296,16 +331,27 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     ++traffic.updates;
     traffic.update_bytes += m.payload.size();
     const PatchKey key = manifold::decodePatchUpdateKey(m.payload, "own patch update");
-    if (patches_sent.insert(key).second) ++traffic.patches;
+    const bool later = !patches_sent.insert(key).second;
+    if (!later) ++traffic.patches;
     const manifold::Patch* patch = a.map().privateMap().find(key);
     if (patch == nullptr) return;
     // A block: its index (3 x i32) and its voxels (f32 distance, f32 weight), as the codec
     // writes them before compression (tsdf/delta_codec.h).
-    traffic.raw_bytes += patch->tsdf.numBlocks() *
-                         (3 * sizeof(std::int32_t) + tsdf::kVoxelsPerBlock * 2 * sizeof(float));
-    if (config.measure_whole_patches)
-      traffic.whole_bytes +=
-          manifold::encodePatchUpdate(manifold::makePatchUpdate(*patch, 0)).size();
+    const std::size_t raw_bytes =
+        patch->tsdf.numBlocks() *
+        (3 * sizeof(std::int32_t) + tsdf::kVoxelsPerBlock * 2 * sizeof(float));
+    const std::size_t whole_bytes =
+        config.measure_whole_patches
+            ? manifold::encodePatchUpdate(manifold::makePatchUpdate(*patch, 0)).size()
+            : 0;
+    traffic.raw_bytes += raw_bytes;
+    traffic.whole_bytes += whole_bytes;
+    if (later) {
+      ++traffic.later_updates;
+      traffic.later_update_bytes += m.payload.size();
+      traffic.later_raw_bytes += raw_bytes;
+      traffic.later_whole_bytes += whole_bytes;
+    }
   };
   while (true) {
     const double now = clock.now_s();
@@ -413,6 +459,10 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       result.end_reason = "time limit reached";
       break;
     }
+  }
+  if (radio_samples > 0) {
+    result.links_up_fraction = links_up_sum / double(radio_samples);
+    result.partitioned_fraction = double(partitioned_samples) / double(radio_samples);
   }
   result.sim_time_s = clock.now_s();
   result.wall_time_s =

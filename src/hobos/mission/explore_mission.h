@@ -94,6 +94,9 @@ struct PatchTraffic {
   std::size_t update_bytes = 0;  // their payloads: the blocks changed since the last update
   std::size_t raw_bytes = 0;     // the whole patches' voxels at each update, uncompressed
   std::size_t whole_bytes = 0;   // the whole patches at each update, encoded (measure only)
+  // The same for the updates of patches sent before (fused or aligned again): only there do
+  // the delta updates differ from whole patches.
+  std::size_t later_updates = 0, later_update_bytes = 0, later_raw_bytes = 0, later_whole_bytes = 0;
 };
 
 struct CoverageSample {
@@ -137,8 +140,13 @@ struct ExploreMissionResult {
   std::size_t message_bytes = 0;
   RadioMode radio = RadioMode::kIdeal;
   PatchTraffic patches;
-  TriangleMesh merged_mesh;  // every robot's private patches, coloured by robot
-  MapAccuracy merged_map;    // its vertices against the world's surface
+  // kRange: the links over the mission, sampled at each radio update (RadioConfig::update_hz).
+  double links_up_fraction = 1.0;     // mean share of robot pairs whose link is up
+  double partitioned_fraction = 0.0;  // share of the samples in which some robots could not
+                                      // reach each other even through others
+  int max_partitions = 1;             // the most groups the fleet was cut into
+  TriangleMesh merged_mesh;           // every robot's private patches, coloured by robot
+  MapAccuracy merged_map;             // its vertices against the world's surface
 };
 
 using ExploreProgress = std::function<void(double sim_time_s, double grid_coverage)>;

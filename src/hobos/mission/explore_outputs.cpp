@@ -139,6 +139,9 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
         {"positions", result.messages[std::size_t(agent::MessageKind::kPosition)]},
         {"bytes", result.message_bytes}}},
       {"radio", toString(result.radio)},
+      {"links_up_fraction", result.links_up_fraction},
+      {"partitioned_fraction", result.partitioned_fraction},
+      {"max_partitions", result.max_partitions},
       {"patch_updates",
        {{"patches", result.patches.patches},
         {"updates", result.patches.updates},
@@ -146,7 +149,13 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
         {"whole_patch_raw_bytes", result.patches.raw_bytes},
         {"whole_patch_encoded_bytes", config.measure_whole_patches
                                           ? nlohmann::json(result.patches.whole_bytes)
-                                          : nlohmann::json(nullptr)}}},
+                                          : nlohmann::json(nullptr)},
+        {"later_updates", result.patches.later_updates},
+        {"later_update_bytes", result.patches.later_update_bytes},
+        {"later_whole_patch_raw_bytes", result.patches.later_raw_bytes},
+        {"later_whole_patch_encoded_bytes", config.measure_whole_patches
+                                                ? nlohmann::json(result.patches.later_whole_bytes)
+                                                : nlohmann::json(nullptr)}}},
       {"mapped_with", config.map_with_true_poses ? "true poses" : "odometry"},
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
