@@ -303,6 +303,28 @@ TEST(AlignWorkerTest, BackgroundAndSynchronousModesAgree) {
   }
 }
 
+TEST(AlignWorkerTest, FinishAppliesExactlyTheGivenNumberInOrder) {
+  const sim::AnalyticScene room = test::furnishedRoom();
+  std::vector<PatchKey> keys, keys_sync;
+  manifold::ManifoldMap map = drivenMap(room, &keys);
+  manifold::ManifoldMap map_sync = drivenMap(room, &keys_sync);
+  AlignWorker background({}, AlignMode::kBackground), sync({}, AlignMode::kSynchronous);
+  for (const PatchKey& key : keys) background.submit(key);
+  for (const PatchKey& key : keys_sync) sync.submit(key);
+  EXPECT_TRUE(background.finish(map, 0).empty());  // starts the first, applies nothing
+  std::vector<AlignmentRecord> done = background.finish(map, 2);
+  ASSERT_EQ(done.size(), 2u);
+  EXPECT_EQ(background.pending(), keys.size() - 2);
+  for (AlignmentRecord& r : background.finish(map, 100)) done.push_back(std::move(r));
+  const std::vector<AlignmentRecord> done_sync = sync.finish(map_sync, keys_sync.size());
+  ASSERT_EQ(done.size(), keys.size());
+  ASSERT_EQ(done_sync.size(), keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    EXPECT_EQ(done[i].candidate, keys[i]);
+    EXPECT_EQ(done[i].T_world_patch_after.matrix(), done_sync[i].T_world_patch_after.matrix());
+  }
+}
+
 TEST(AlignWorkerTest, TheBackgroundWorkerKeepsThePatchesAlignedWhileMappingGoesOn) {
   const sim::AnalyticScene room = test::furnishedRoom();
   std::vector<PatchKey> keys;
@@ -357,8 +379,7 @@ TEST(PatchCorrectionsTest, APoseMovesWithThePatchItWasMappedInto) {
   const Transform fallback = rigid(0.0, 0.0, Vec3d(0, 0, 1));
   // The robot keeps its pose relative to the patch.
   const Transform corrected = corrections.of({1, 4}, fallback) * T_world_robot;
-  EXPECT_TRUE(
-      (T_after.inverse() * corrected).isApprox(T_before.inverse() * T_world_robot, 1e-12));
+  EXPECT_TRUE((T_after.inverse() * corrected).isApprox(T_before.inverse() * T_world_robot, 1e-12));
   EXPECT_TRUE(corrections.of({1, 5}, fallback).isApprox(fallback));
   // In another frame, the correction of the re-expressed pose is the re-expressed corrected
   // pose.

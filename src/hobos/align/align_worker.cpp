@@ -94,6 +94,38 @@ std::vector<AlignmentRecord> AlignWorker::poll(manifold::ManifoldMap& map) {
   return done;
 }
 
+std::vector<AlignmentRecord> AlignWorker::finish(manifold::ManifoldMap& map, std::size_t count) {
+  std::vector<AlignmentRecord> done;
+  if (mode_ == AlignMode::kSynchronous) {
+    while (done.size() < count && !queue_.empty()) {
+      const Submitted next = queue_.front();
+      queue_.pop_front();
+      const manifold::Patch* patch = map.privateMap().find(next.key);
+      if (patch != nullptr && !patch->active)
+        done.push_back(aligner_.align(map, next.key, next.T_applied));
+    }
+    return done;
+  }
+  startNext(map);
+  while (done.size() < count && in_flight_) {
+    std::optional<AlignmentResult> result;
+    std::exception_ptr error;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return result_.has_value() || error_ != nullptr; });
+      result = std::move(result_);
+      result_.reset();
+      error = error_;
+      error_ = nullptr;
+    }
+    in_flight_ = false;
+    if (error) std::rethrow_exception(error);
+    done.push_back(aligner_.apply(map, std::move(*result)));
+    startNext(map);
+  }
+  return done;
+}
+
 std::vector<AlignmentRecord> AlignWorker::drain(manifold::ManifoldMap& map) {
   std::vector<AlignmentRecord> done = poll(map);
   while (pending() > 0) {

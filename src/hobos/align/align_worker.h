@@ -47,6 +47,11 @@ class AlignWorker {
   [[nodiscard]] std::vector<AlignmentRecord> poll(manifold::ManifoldMap& map);
   // poll() until every submitted patch is done (waiting for the worker).
   [[nodiscard]] std::vector<AlignmentRecord> drain(manifold::ManifoldMap& map);
+  // Applies the next `count` submitted patches (fewer if fewer are pending), waiting for the
+  // worker, then hands it the next one. Unlike poll(), what it applies and when a patch is
+  // prepared depend only on the calls, not on the worker's speed: a mission that calls it at
+  // fixed frames replays the same.
+  [[nodiscard]] std::vector<AlignmentRecord> finish(manifold::ManifoldMap& map, std::size_t count);
   // Re-expresses the private map and T_corr in another frame (co-localization); finishes the
   // submitted patches first (in the old frame) and returns them.
   [[nodiscard]] std::vector<AlignmentRecord> changeFrame(manifold::ManifoldMap& map,
