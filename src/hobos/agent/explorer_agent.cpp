@@ -169,12 +169,12 @@ void ExplorerAgent::onDepth(double time_s, const DepthImage& depth,
   if (aligner_) {
     const std::size_t delay = std::size_t(config_.align_apply_after_frames);
     if (delay == 0) {
-      applyAlignments(time_s, aligner_->poll(map_));
+      shareAlignments(time_s, aligner_->poll(map_));
     } else {  // exactly those whose patch ended `delay` frames ago, waiting for them if late
       std::size_t due = 0;
       while (due < submitted_at_frame_.size() && depth_frames_ >= submitted_at_frame_[due] + delay)
         ++due;
-      applyAlignments(time_s, aligner_->finish(map_, due));
+      shareAlignments(time_s, aligner_->finish(map_, due));
     }
   }
   query_->refresh();
@@ -193,7 +193,7 @@ void ExplorerAgent::sendPatch(double time_s, const manifold::Patch& patch) {
 // Takes the alignments the worker applied and sends what they changed: the corrected patch,
 // or the older patch it was fused into (only its changed blocks), and the earlier patches the
 // pose graph moved (their new poses).
-void ExplorerAgent::applyAlignments(double time_s, std::vector<align::AlignmentRecord> done) {
+void ExplorerAgent::shareAlignments(double time_s, std::vector<align::AlignmentRecord> done) {
   for (align::AlignmentRecord& record : done) {
     if (!submitted_at_frame_.empty()) submitted_at_frame_.erase(submitted_at_frame_.begin());
     const PatchKey sent = record.outcome == align::AlignmentOutcome::kFused ? record.reference->key
@@ -210,7 +210,7 @@ void ExplorerAgent::applyAlignments(double time_s, std::vector<align::AlignmentR
 
 void ExplorerAgent::finishAlignment(double time_s) {
   if (!aligner_) return;
-  applyAlignments(time_s, aligner_->drain(map_));
+  shareAlignments(time_s, aligner_->drain(map_));
   query_->refresh();
 }
 

@@ -145,7 +145,7 @@ class ExplorerAgent {
   [[nodiscard]] bool viewObsolete() const;
   void shareGrid(double time_s);
   void finish(const std::string& reason);
-  void applyAlignments(double time_s, std::vector<align::AlignmentRecord> done);
+  void shareAlignments(double time_s, std::vector<align::AlignmentRecord> done);
   void sendPatch(double time_s, const manifold::Patch& patch);
   void updatePose();
   void setCorrection(const Transform& T_map_odometry);

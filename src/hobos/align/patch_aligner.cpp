@@ -225,9 +225,8 @@ AlignmentRecord PatchAligner::apply(manifold::ManifoldMap& map, AlignmentResult 
   if (config_.pose_graph) graph_ = std::move(result.graph);
   manifold::Patch* candidate = map.privateMap().find(record.candidate);
   if (candidate == nullptr) return record;  // deleted meanwhile
-  const bool corrected = record.outcome == AlignmentOutcome::kCorrected ||
-                         record.outcome == AlignmentOutcome::kFused;
-  if (corrected) {
+  if (record.outcome == AlignmentOutcome::kCorrected ||
+      record.outcome == AlignmentOutcome::kFused) {
     candidate->T_world_patch = record.T_world_patch_after;
     T_corr_ = rigidified(record.T_correction * T_corr_);  // T_corr <- T_W<-W' T_corr
   }
