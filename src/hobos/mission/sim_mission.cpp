@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <map>
 #include <set>
@@ -91,6 +92,7 @@ bool SimMissionConfig::isValid(std::string* error) const {
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
   if (!map.isValid(&inner)) return fail("map: " + inner);
   if (align_patches && !alignment.isValid(&inner)) return fail("alignment: " + inner);
+  if (align_apply_after_frames < 0) return fail("align_apply_after_frames must be >= 0");
   if (!landmark_sensor.isValid(&inner)) return fail(inner);
   return true;
 }
@@ -226,7 +228,10 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
   // Patches whose alignment is done (or all terminated ones, without alignment): those that
   // may be sent.
   std::vector<std::set<PatchKey>> settled(std::size_t(config.robots));
+  // The depth frame at which each patch in a robot's aligner ended, oldest first.
+  std::vector<std::deque<int>> submitted_at(std::size_t(config.robots));
   auto settle = [&](std::size_t i, align::AlignmentRecord record) {
+    if (!submitted_at[i].empty()) submitted_at[i].pop_front();
     settled[i].insert(record.candidate);
     result.robots[i].alignments.push_back(std::move(record));
   };
@@ -353,8 +358,17 @@ SimMissionResult runSimMission(const sim::World& world, const SimMissionConfig& 
             depth, camera.intrinsics(), T_world_camera_estimated, clock.now_s()});
         current_patch[i] = frame.patch;
         if (!aligners.empty()) {
-          if (frame.terminated) aligners[i]->submit(frame.terminated->key);
-          for (align::AlignmentRecord& r : aligners[i]->poll(*run.map)) settle(i, std::move(r));
+          if (frame.terminated) {
+            aligners[i]->submit(frame.terminated->key);
+            submitted_at[i].push_back(run.depth_frames);
+          }
+          const int delay = config.align_apply_after_frames;
+          std::size_t due = 0;
+          while (due < submitted_at[i].size() && run.depth_frames >= submitted_at[i][due] + delay)
+            ++due;
+          for (align::AlignmentRecord& r :
+               delay == 0 ? aligners[i]->poll(*run.map) : aligners[i]->finish(*run.map, due))
+            settle(i, std::move(r));
         } else if (frame.terminated) {
           settled[i].insert(frame.terminated->key);
         }

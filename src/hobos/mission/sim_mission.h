@@ -38,6 +38,10 @@ struct SimMissionConfig {
   bool align_patches = false;
   align::PatchAlignerConfig alignment;
   align::AlignMode align_mode = align::AlignMode::kBackground;
+  // n > 0: each alignment is applied exactly n depth frames after its patch ended (waiting for
+  // it if late), so that a mission replays the same whatever the machine's load; 0: as soon
+  // as it is done (a real robot).
+  int align_apply_after_frames = 2;
   // Co-localization (paper 000, Sections V-A and V-B): each robot starts in its own frame
   // (its odometry from the identity) and joins the common frame when its camera first sees
   // one of the world's landmarks, whose poses are known in it; it then re-expresses its map.
