@@ -59,83 +59,55 @@ void AlignWorker::startNext(manifold::ManifoldMap& map) {
   }
 }
 
-std::vector<AlignmentRecord> AlignWorker::poll(manifold::ManifoldMap& map) {
+std::vector<AlignmentRecord> AlignWorker::alignInline(manifold::ManifoldMap& map,
+                                                      std::size_t count) {
   std::vector<AlignmentRecord> done;
-  if (mode_ == AlignMode::kSynchronous) {
-    while (!queue_.empty()) {
-      const Submitted next = queue_.front();
-      queue_.pop_front();
-      const manifold::Patch* patch = map.privateMap().find(next.key);
-      if (patch != nullptr && !patch->active)
-        done.push_back(aligner_.align(map, next.key, next.T_applied));
-    }
-    return done;
+  while (done.size() < count && !queue_.empty()) {
+    const Submitted next = queue_.front();
+    queue_.pop_front();
+    const manifold::Patch* patch = map.privateMap().find(next.key);
+    if (patch != nullptr && !patch->active)
+      done.push_back(aligner_.align(map, next.key, next.T_applied));
   }
-  if (in_flight_) {
-    std::optional<AlignmentResult> result;
-    std::exception_ptr error;
-    {
-      std::lock_guard lock(mutex_);
-      result = std::move(result_);
-      result_.reset();
-      error = error_;
-      error_ = nullptr;
-    }
-    if (error) {
-      in_flight_ = false;
-      std::rethrow_exception(error);
-    }
-    if (result) {
-      in_flight_ = false;
+  return done;
+}
+
+std::optional<AlignmentResult> AlignWorker::takeResult(bool wait) {
+  std::unique_lock lock(mutex_);
+  if (wait) wake_.wait(lock, [this] { return result_.has_value() || error_ != nullptr; });
+  std::optional<AlignmentResult> result = std::move(result_);
+  result_.reset();
+  const std::exception_ptr error = error_;
+  error_ = nullptr;
+  lock.unlock();
+  if (result || error) in_flight_ = false;
+  if (error) std::rethrow_exception(error);
+  return result;
+}
+
+std::vector<AlignmentRecord> AlignWorker::poll(manifold::ManifoldMap& map) {
+  if (mode_ == AlignMode::kSynchronous) return alignInline(map, queue_.size());
+  std::vector<AlignmentRecord> done;
+  if (in_flight_)
+    if (std::optional<AlignmentResult> result = takeResult(false))
       done.push_back(aligner_.apply(map, std::move(*result)));
-    }
-  }
   startNext(map);
   return done;
 }
 
 std::vector<AlignmentRecord> AlignWorker::finish(manifold::ManifoldMap& map, std::size_t count) {
+  if (mode_ == AlignMode::kSynchronous) return alignInline(map, count);
   std::vector<AlignmentRecord> done;
-  if (mode_ == AlignMode::kSynchronous) {
-    while (done.size() < count && !queue_.empty()) {
-      const Submitted next = queue_.front();
-      queue_.pop_front();
-      const manifold::Patch* patch = map.privateMap().find(next.key);
-      if (patch != nullptr && !patch->active)
-        done.push_back(aligner_.align(map, next.key, next.T_applied));
-    }
-    return done;
-  }
   startNext(map);
   while (done.size() < count && in_flight_) {
-    std::optional<AlignmentResult> result;
-    std::exception_ptr error;
-    {
-      std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return result_.has_value() || error_ != nullptr; });
-      result = std::move(result_);
-      result_.reset();
-      error = error_;
-      error_ = nullptr;
-    }
-    in_flight_ = false;
-    if (error) std::rethrow_exception(error);
-    done.push_back(aligner_.apply(map, std::move(*result)));
+    done.push_back(aligner_.apply(map, std::move(*takeResult(true))));
     startNext(map);
   }
   return done;
 }
 
 std::vector<AlignmentRecord> AlignWorker::drain(manifold::ManifoldMap& map) {
-  std::vector<AlignmentRecord> done = poll(map);
-  while (pending() > 0) {
-    {
-      std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return result_.has_value() || error_ != nullptr; });
-    }
-    for (AlignmentRecord& record : poll(map)) done.push_back(std::move(record));
-  }
-  return done;
+  return finish(map, pending());
 }
 
 std::vector<AlignmentRecord> AlignWorker::changeFrame(manifold::ManifoldMap& map,

@@ -62,6 +62,10 @@ class AlignWorker {
  private:
   void run();
   void startNext(manifold::ManifoldMap& map);
+  // Synchronous mode: aligns up to `count` queued patches on the caller's thread.
+  std::vector<AlignmentRecord> alignInline(manifold::ManifoldMap& map, std::size_t count);
+  // The worker's result (waiting for it if `wait`), rethrowing what the alignment threw.
+  std::optional<AlignmentResult> takeResult(bool wait);
 
   AlignMode mode_;
   PatchAligner aligner_;
