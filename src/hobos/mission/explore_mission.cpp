@@ -6,75 +6,18 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <set>
 
 #include "hobos/core/error.h"
 #include "hobos/explore/cell_status.h"
-#include "hobos/explore/sensor_marking.h"
-#include "hobos/io/world_file.h"
 #include "hobos/manifold/patch_update.h"
+#include "hobos/mission/explore_scene.h"
 #include "hobos/sim/counter_rng.h"
-#include "hobos/sim/mesh_distance.h"
-#include "hobos/sim/ray_caster.h"
 #include "hobos/sim/sim_clock.h"
 
 namespace hobos::mission {
 
 namespace {
-
-// Whether a point is inside a solid: behind the closest triangle (the mesh's outward
-// winding; exact for the boxes of generated worlds, whose rooms wind inwards).
-bool insideSolid(const sim::MeshDistance& distance, const sim::WorldMesh& mesh, const Vec3d& p) {
-  const std::optional<sim::ClosestPoint> q = distance.closest(p);
-  if (!q || q->distance_m <= 0.0) return false;
-  const auto& t = mesh.triangles[q->triangle];
-  const Vec3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(),
-              c = mesh.vertices[t[2]].cast<double>();
-  return (p - q->point_world).dot((b - a).cross(c - a)) < 0.0;
-}
-
-// Cells whose centre is inside a solid: never observable.
-std::vector<char> solidCells(const explore::ExplorationGrid& grid, const sim::WorldMesh& mesh,
-                             const sim::MeshDistance& distance) {
-  std::vector<char> solid(grid.numCells(), 0);
-  tbb::parallel_for(std::size_t{0}, grid.numCells(), [&](std::size_t id) {
-    solid[id] = insideSolid(distance, mesh, grid.centerOf(grid.cellAt(explore::CellId(id))));
-  });
-  return solid;
-}
-
-std::vector<sim::RobotStart> randomStarts(const sim::World& world, const sim::RayCaster& caster,
-                                          const sim::WorldMesh& mesh,
-                                          const sim::MeshDistance& distance, int count,
-                                          double radius_m, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  const Aabb& box = world.explore_box;
-  std::uniform_real_distribution<double> ux(box.min.x() + 0.5, box.max.x() - 0.5);
-  std::uniform_real_distribution<double> uy(box.min.y() + 0.5, box.max.y() - 0.5);
-  std::uniform_real_distribution<double> uyaw(-M_PI, M_PI);
-  std::vector<sim::RobotStart> starts;
-  for (int tries = 0; tries < 100000 && int(starts.size()) < count; ++tries) {
-    sim::RobotStart s;
-    s.name = "robot" + std::to_string(starts.size());
-    s.position_world = Vec3d(
-        ux(rng), uy(rng),
-        world.robot_starts.empty() ? box.min.z() : world.robot_starts.front().position_world.z());
-    s.yaw_rad = uyaw(rng);
-    if (!io::robotStartProblem(caster, mesh, s, radius_m + 0.3).empty()) continue;
-    bool in_solid = false;  // e.g. inside a car made of several boxes
-    for (const double h : {0.1, 0.3, 0.45})
-      in_solid = in_solid || insideSolid(distance, mesh, s.position_world + Vec3d(0, 0, h));
-    if (in_solid) continue;
-    bool apart = true;
-    for (const auto& o : starts) apart &= (o.position_world - s.position_world).norm() > 1.5;
-    if (apart) starts.push_back(s);
-  }
-  if (int(starts.size()) < count)
-    throw InputError("world '" + world.name + "': could not place " + std::to_string(count) +
-                     " robots at random free starts in the box");
-  return starts;
-}
 
 // The simulator's radio as the transport's link model: links recomputed from the robots' true
 // antenna positions (RadioModel::update), losses from its deterministic draws.
@@ -209,87 +152,41 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
                                        const ExploreProgress& progress) {
   std::string error;
   if (!config.isValid(&error)) throw InputError("invalid exploration mission: " + error);
-  const Aabb& box = world.explore_box;
-  if (box.empty()) throw InputError("world '" + world.name + "' has no box to explore");
   const auto wall_start = std::chrono::steady_clock::now();
-  const sim::WorldMesh seen_world = sim::meshWithObjects(world);
-  const sim::RayCaster caster(seen_world);
-  const sim::MeshDistance distance(seen_world);
-
-  std::vector<sim::RobotStart> starts;
-  if (config.random_starts) {
-    starts = randomStarts(world, caster, seen_world, distance, config.robots,
-                          config.robot.footprint_radius_m, config.seed);
-  } else {
-    if (int(world.robot_starts.size()) < config.robots)
-      throw InputError("world '" + world.name + "' has " +
-                       std::to_string(world.robot_starts.size()) + " robot starts, " +
-                       std::to_string(config.robots) + " robots asked for");
-    starts.assign(world.robot_starts.begin(), world.robot_starts.begin() + config.robots);
-  }
-  for (const sim::RobotStart& s : starts) {
-    if (!box.contains(s.position_world))
-      throw InputError("robot '" + s.name + "' starts outside the box to explore");
-    if (const std::string problem =
-            io::robotStartProblem(caster, seen_world, s, config.robot.footprint_radius_m);
-        !problem.empty())
-      throw InputError(problem);
-  }
+  ExploreScene scene(world, config);
+  const sim::RayCaster& caster = scene.caster();
 
   struct Robot {
-    sim::DiffDriveRobot body;
-    sim::DriftingOdometry odometry;
-    sim::DepthCamera camera;
+    SimulatedExplorer sim;
     std::unique_ptr<agent::ExplorerAgent> agent;
   };
   const Transform T_robot_camera = robotFromCamera(config.robot.camera_height_m);
   agent::ExplorerAgentConfig agent_config = config.agent;
-  agent_config.nbv.view_height_m = starts.front().position_world.z() + config.robot.camera_height_m;
+  agent_config.nbv.view_height_m =
+      scene.starts().front().position_world.z() + config.robot.camera_height_m;
   ExploreMissionResult result;
   result.world = world.name;
   result.strategy =
       config.agent.nbv.strategy == explore::ExploreStrategy::kNextBestView ? "nbv" : "nearest";
   std::vector<Robot> robots;
   for (int i = 0; i < config.robots; ++i) {
-    const sim::RobotStart& s = starts[std::size_t(i)];
-    const sim::Pose2d start{s.position_world.x(), s.position_world.y(), s.yaw_rad};
-    sim::DiffDriveConfig body = config.robot;
-    body.floor_z_m = s.position_world.z();
-    sim::DepthCameraConfig camera = config.camera;
-    camera.seed = config.seed * 7919 + std::uint64_t(i);
-    robots.push_back(Robot{
-        sim::DiffDriveRobot(body, start),
-        sim::DriftingOdometry(
-            config.map_with_true_poses ? sim::OdometryConfig::exact() : config.odometry,
-            config.seed * 1000 + std::uint64_t(i), start),
-        sim::DepthCamera(camera),
-        std::make_unique<agent::ExplorerAgent>(RobotId(i), box, T_robot_camera, agent_config)});
+    const sim::RobotStart& s = scene.starts()[std::size_t(i)];
+    robots.push_back(Robot{makeSimulatedExplorer(config, s, i),
+                           std::make_unique<agent::ExplorerAgent>(RobotId(i), world.explore_box,
+                                                                  T_robot_camera, agent_config)});
     ExplorerRun run;
     run.name = s.name.empty() ? "robot" + std::to_string(i) : s.name;
-    run.start = start;
+    run.start = robots.back().sim.body.pose();
     result.robots.push_back(std::move(run));
   }
-
-  // Ground truth: the cells the cameras really saw (true poses), of the observable ones.
-  explore::ExplorationGrid truth(robots.front().agent->grid().config());
-  const std::vector<char> solid = solidCells(truth, seen_world, distance);
-  result.box_cells = truth.numCells();
-  result.observable_cells =
-      result.box_cells - std::size_t(std::count(solid.begin(), solid.end(), 1));
+  result.box_cells = scene.boxCells();
+  result.observable_cells = scene.observableCells();
   const auto coverage = [&](double time_s) {
-    CoverageSample s;
-    s.time_s = time_s;
-    std::size_t explored = 0, seen = 0;
-    for (std::size_t id = 0; id < truth.numCells(); ++id) {
-      bool any = false;
+    return scene.coverage(time_s, [&](explore::CellId id) {
       for (const Robot& r : robots)
-        any = any || (r.agent->grid().status(explore::CellId(id)) & explore::kExploredBit);
-      explored += any;
-      seen += !solid[id] && truth.isExplored(truth.cellAt(explore::CellId(id)));
-    }
-    s.grid = double(explored) / double(result.box_cells);
-    s.truth = result.observable_cells ? double(seen) / double(result.observable_cells) : 0.0;
-    return s;
+        if (r.agent->grid().status(id) & explore::kExploredBit) return true;
+      return false;
+    });
   };
 
   sim::SimClock clock(sim::SimClockConfig{std::int64_t(std::llround(1e9 / config.control_hz))});
@@ -307,7 +204,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
   const auto updateRadio = [&] {
     if (config.radio != RadioMode::kRange) return;
     for (std::size_t i = 0; i < robots.size(); ++i)
-      antennas_world[i] = robots[i].body.T_world_base() * Vec3d(0, 0, config.antenna_height_m);
+      antennas_world[i] = robots[i].sim.body.T_world_base() * Vec3d(0, 0, config.antenna_height_m);
     if (!network->model.update(clock.tick(), antennas_world, caster)) return;
     const int groups = connectedGroups(network->model);
     const std::size_t n = robots.size();
@@ -384,31 +281,29 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     in_flight.clear();
     for (std::size_t i = 0; i < robots.size(); ++i) {
       Robot& r = robots[i];
-      r.agent->onOdometry(now, r.odometry.estimate(), r.body.config().floor_z_m);
+      r.agent->onOdometry(now, r.sim.odometry.estimate(), r.sim.body.config().floor_z_m);
     }
     if (depth_rate.due(clock.tick())) {
       tbb::parallel_for(std::size_t{0}, robots.size(), [&](std::size_t i) {
         Robot& r = robots[i];
         const Transform T_world_camera =
-            sim::toTransform(r.body.pose(), r.body.config().floor_z_m) * T_robot_camera;
-        depths[i] = r.camera.render(caster, T_world_camera, clock.tick());
-        r.agent->onDepth(now, depths[i], r.camera.intrinsics());
+            sim::toTransform(r.sim.body.pose(), r.sim.body.config().floor_z_m) * T_robot_camera;
+        depths[i] = r.sim.camera.render(caster, T_world_camera, clock.tick());
+        r.agent->onDepth(now, depths[i], r.sim.camera.intrinsics());
       });
       for (std::size_t i = 0; i < robots.size(); ++i) {
         const Robot& r = robots[i];
-        explore::markVisible(
-            truth, depths[i], r.camera.intrinsics(),
-            sim::toTransform(r.body.pose(), r.body.config().floor_z_m) * T_robot_camera,
-            config.agent.visible);
+        scene.markSeen(depths[i], r.sim.camera.intrinsics(),
+                       sim::toTransform(r.sim.body.pose(), r.sim.floorZ()) * T_robot_camera);
       }
     }
     bool all_done = true;
     for (std::size_t i = 0; i < robots.size(); ++i) {
       Robot& r = robots[i];
       ExplorerRun& run = result.robots[i];
-      const double z = r.body.config().floor_z_m;
-      run.true_trajectory.push_back({now, r.body.T_world_base()});
-      run.estimated_trajectory.push_back({now, r.odometry.T_world_robot(z)});
+      const double z = r.sim.body.config().floor_z_m;
+      run.true_trajectory.push_back({now, r.sim.body.T_world_base()});
+      run.estimated_trajectory.push_back({now, r.sim.odometry.T_world_robot(z)});
       run.planning_trajectory.push_back({now, sim::toTransform(r.agent->pose(), z)});
       const std::size_t views_before = r.agent->nbvLog().size();
       const sim::Velocity command = run.collided ? sim::Velocity{} : r.agent->step(now);
@@ -420,8 +315,8 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
         in_flight.push_back(std::move(m));
       }
       all_done = all_done && (r.agent->done() || run.collided);
-      const sim::StepResult step = r.body.step(dt, command, caster);
-      r.odometry.update(step.delta);
+      const sim::StepResult step = r.sim.body.step(dt, command, caster);
+      r.sim.odometry.update(step.delta);
       run.distance_m += step.distance_m;
       run.collided = run.collided || step.collided;
     }
@@ -431,8 +326,8 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       // arrives now, for the next step).
       if (network->state_rate.due(clock.tick()))
         for (std::size_t i = 0; i < robots.size(); ++i) {
-          const sim::Pose2d estimate = robots[i].odometry.estimate();
-          const Vec3d position(estimate.x_m, estimate.y_m, robots[i].body.config().floor_z_m);
+          const sim::Pose2d estimate = robots[i].sim.odometry.estimate();
+          const Vec3d position(estimate.x_m, estimate.y_m, robots[i].sim.body.config().floor_z_m);
           network->transport->handle(
               i, network->transport->node(i).broadcastState({position, now}, now), now);
         }
@@ -490,7 +385,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     for (const auto& [key, patch] : a.map().privateMap().patches())
       manifold::appendMesh(result.merged_mesh, manifold::worldMesh(*patch));
   }
-  result.merged_map = mapAccuracy(result.merged_mesh, seen_world, {}, 0.0);
+  result.merged_map = scene.accuracy(result.merged_mesh);
   return result;
 }
 
