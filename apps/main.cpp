@@ -17,9 +17,12 @@
 #include "hobos/mission/align_experiment.h"
 #include "hobos/mission/explore_experiment.h"
 #include "hobos/mission/explore_outputs.h"
+#include "hobos/mission/fleet_config.h"
 #include "hobos/mission/map_job.h"
+#include "hobos/mission/robot_process.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/mission/sim_outputs.h"
+#include "hobos/mission/sim_server.h"
 #include "hobos/sim/demo_world.h"
 #include "hobos/sim/world_generators.h"
 
@@ -463,6 +466,75 @@ int runExplore(const ExploreOptions& o) {
   return 0;
 }
 
+struct FleetOptions {
+  fs::path config;
+  fs::path out = "hobos-fleet";
+  RobotId id = 0;
+};
+
+void addFleetCommands(CLI::App& app, FleetOptions& o) {
+  CLI::App* server = app.add_subcommand(
+      "sim-server",
+      "Serve a simulated world to robot processes (`hobos robot`) over loopback: depth frames, "
+      "odometry and the simulated clock out, velocity commands in, in lockstep. Writes the "
+      "same report as `hobos explore` when the mission ends.");
+  server->add_option("--config", o.config, "The fleet's config file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  server->add_option("--out", o.out, "Output folder")->capture_default_str();
+  CLI::App* robot = app.add_subcommand(
+      "robot",
+      "Run one robot's whole stack as its own process: it explores the world a sim server "
+      "serves and talks HOBOSnet to the other robots over real UDP and TCP sockets.");
+  robot->add_option("--id", o.id, "This robot's id (0 .. robots - 1)")->required();
+  robot->add_option("--config", o.config, "The fleet's config file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
+
+void logLine(const std::string& line) {
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
+int runSimServer(const FleetOptions& o) {
+  const mission::FleetConfig config = mission::loadFleetConfig(o.config);
+  const sim::World world = loadWorld(config.world, config.world_seed);
+  ProgressBar bar("fleet exploring");
+  const auto target = std::size_t(std::lround(1000 * config.mission.stop_coverage));
+  mission::SimServerEvents events;
+  events.log = logLine;
+  events.progress = [&](double, double coverage) {
+    bar(std::min(target, std::size_t(std::lround(1000 * coverage))), target);
+  };
+  const mission::FleetMissionResult fleet = mission::runSimServer(world, config, events);
+  const mission::ExploreMissionResult& result = fleet.mission;
+  mission::writeExploreOutputs(o.out, result, config.mission);
+  for (std::size_t i = 0; i < result.robots.size(); ++i) {
+    const mission::ExplorerRun& run = result.robots[i];
+    std::printf("%s: %.1f m driven, %d views, connected %u time(s)%s\n", run.name.c_str(),
+                run.distance_m, run.views_planned, fleet.connections[i],
+                run.done_reason.empty() ? "" : (", stopped: " + run.done_reason).c_str());
+  }
+  const mission::CoverageSample last =
+      result.coverage.empty() ? mission::CoverageSample{} : result.coverage.back();
+  std::printf(
+      "%s after %.1f s: grid coverage %.1f%%, ground truth %.1f%%; %.1f s wall time; wrote "
+      "%s/metrics.json\n",
+      result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
+      result.wall_time_s, o.out.c_str());
+  return 0;
+}
+
+int runRobot(const FleetOptions& o) {
+  const mission::FleetConfig config = mission::loadFleetConfig(o.config);
+  if (int(o.id) >= config.mission.robots)
+    throw InputError("--id " + std::to_string(o.id) + ": the fleet in " + o.config.string() +
+                     " has " + std::to_string(config.mission.robots) + " robots");
+  (void)mission::runRobotProcess(o.id, config, logLine);
+  return 0;
+}
+
 struct BenchExploreOptions {
   std::string world = "carpark";
   std::uint64_t world_seed = 1;
@@ -682,6 +754,8 @@ int main(int argc, char** argv) {
   addSimCommand(app, sim_options);
   ExploreOptions explore_options;
   addExploreCommand(app, explore_options);
+  FleetOptions fleet_options;
+  addFleetCommands(app, fleet_options);
   BenchExploreOptions bench_explore_options;
   BenchAlignOptions bench_align_options;
   addBenchCommand(app, bench_explore_options, bench_align_options);
@@ -690,6 +764,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("map")) return runMap(map_options);
     if (app.got_subcommand("sim")) return runSim(sim_options);
     if (app.got_subcommand("explore")) return runExplore(explore_options);
+    if (app.got_subcommand("sim-server")) return runSimServer(fleet_options);
+    if (app.got_subcommand("robot")) return runRobot(fleet_options);
     if (app.got_subcommand("bench")) {
       if (app.get_subcommand("bench")->got_subcommand("align"))
         return runBenchAlign(bench_align_options);

@@ -30,7 +30,7 @@ target_include_directories(hobos_net PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generat
 # HOBOSnet over a simulated radio (a link model and the caller's clock): no I/O, in the layer.
 target_sources(hobos_net PRIVATE net/transport/radio_transport.cpp)
 # HOBOSnet's real transport (Boost.Asio sockets), apart so that the state machine has none.
-add_library(hobos_net_transport net/transport/asio_transport.cpp)
+add_library(hobos_net_transport net/transport/asio_transport.cpp net/transport/frame_stream.cpp)
 add_library(hobos::net_transport ALIAS hobos_net_transport)
 target_link_libraries(hobos_net_transport PUBLIC hobos::net Boost::headers Threads::Threads)
 hobos_warnings(hobos_net_transport)
@@ -39,4 +39,4 @@ hobos_add_layer(agent DEPS hobos::explore hobos::align hobos::net)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)
-hobos_add_layer(mission DEPS hobos::io hobos::sim hobos::agent)
+hobos_add_layer(mission DEPS hobos::io hobos::sim hobos::agent hobos::net_transport PRIVATE yaml-cpp)

@@ -84,6 +84,7 @@ ExplorerAgent::ExplorerAgent(RobotId id, const Aabb& box_world, const Transform&
       tracker_(config.tracker) {
   std::string error;
   if (!config.isValid(&error)) throw InputError("explorer config: " + error);
+  map_.privateMap().restoreNextPatchId(config.first_patch_id);
   query_ = std::make_unique<query::ObstacleQuery>(map_);
   plan::LazyPrmConfig space;
   space.bounds_min_m = box_world.min;

@@ -75,6 +75,10 @@ struct ExplorerAgentConfig {
   // T_corr applied to its odometry, in the frame of its corrected patches; false: the paper's
   // posterior correction, which moves the map but leaves the robot where odometry says.
   bool plan_with_corrected_pose = true;
+  // The id of the robot's first patch: a robot restarted without its map (a new incarnation)
+  // starts above the ids it used before, so that its new patches never reuse a key the
+  // fleet already holds.
+  PatchId first_patch_id = 0;
   int max_failed_views = 8;
   std::size_t min_progress_cells = 10;
   double stall_timeout_s = 60.0;

@@ -25,7 +25,7 @@ void FleetLink::publish(const AgentMessage& message, net::HobosNetNode& node) {
     case MessageKind::kGrid:
       ++stats_.grids_published;
       stats_.grid_bytes_published += message.payload.size();
-      node.publishFleetItem(kGridItem, ++grid_version_, message.payload);
+      node.publishFleetItem(grid_item_, ++grid_version_, message.payload);
       break;
     case MessageKind::kPosition:
       ++stats_.positions_published;
@@ -43,7 +43,7 @@ void FleetLink::receive(const net::NetAction& action, double now_s) {
   const auto* item = std::get_if<net::DeliverFleetItem>(&action);
   if (item == nullptr || item->key.origin == self_) return;
   const RobotId origin = item->key.origin;
-  if (item->key.item == kGridItem) {
+  if (item->key.item >= kGridItem) {
     ++stats_.grids_received;
     stats_.grid_bytes_received += item->payload.size();
     inbox_.push_back({MessageKind::kGrid, origin, now_s, item->payload});

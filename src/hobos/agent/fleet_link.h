@@ -23,7 +23,8 @@
 namespace hobos::agent {
 
 // Item ids of fleet data: a patch's id is its patch id (below kGridItem); a robot's grid
-// deltas are the versions of kGridItem.
+// deltas are the versions of kGridItem + its incarnation (a restarted robot numbers its
+// grid's versions from 1 again, under a new item).
 inline constexpr std::uint32_t kGridItem = 0x8000'0000u;
 
 // What one robot's link carried, by kind (payload bytes: the agent's encoded messages).
@@ -40,7 +41,9 @@ struct FleetLinkStats {
 
 class FleetLink {
  public:
-  explicit FleetLink(RobotId self) : self_(self) {}
+  // incarnation: which run of the robot's software this is (net::NetConfig::incarnation).
+  explicit FleetLink(RobotId self, std::uint32_t incarnation = 0)
+      : self_(self), grid_item_(kGridItem + (incarnation & 0x7FFF'FFFFu)) {}
 
   // One of this robot's outgoing messages onto its node. Throws InputError for a patch update
   // whose header is damaged or names another robot, or a patch id at or above kGridItem.
@@ -62,6 +65,7 @@ class FleetLink {
   };
 
   RobotId self_;
+  std::uint32_t grid_item_;
   std::map<PatchId, std::uint32_t> patch_versions_;  // own: the last version published
   std::uint32_t grid_version_ = 0;
   std::map<PatchKey, PatchStream> received_;

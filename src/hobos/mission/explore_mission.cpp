@@ -6,11 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "hobos/core/error.h"
 #include "hobos/explore/cell_status.h"
-#include "hobos/manifold/patch_update.h"
 #include "hobos/mission/explore_scene.h"
 #include "hobos/sim/counter_rng.h"
 #include "hobos/sim/sim_clock.h"
@@ -222,34 +220,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     updateRadio();
     network->transport->tick(clock.now_s());
   }
-  std::set<PatchKey> patches_sent;
-  const auto recordPatchUpdate = [&](const agent::ExplorerAgent& a, const agent::AgentMessage& m) {
-    PatchTraffic& traffic = result.patches;
-    ++traffic.updates;
-    traffic.update_bytes += m.payload.size();
-    const PatchKey key = manifold::decodePatchUpdateKey(m.payload, "own patch update");
-    const bool later = !patches_sent.insert(key).second;
-    if (!later) ++traffic.patches;
-    const manifold::Patch* patch = a.map().privateMap().find(key);
-    if (patch == nullptr) return;
-    // A block: its index (3 x i32) and its voxels (f32 distance, f32 weight), as the codec
-    // writes them before compression (tsdf/delta_codec.h).
-    const std::size_t raw_bytes =
-        patch->tsdf.numBlocks() *
-        (3 * sizeof(std::int32_t) + tsdf::kVoxelsPerBlock * 2 * sizeof(float));
-    const std::size_t whole_bytes =
-        config.measure_whole_patches
-            ? manifold::encodePatchUpdate(manifold::makePatchUpdate(*patch, 0)).size()
-            : 0;
-    traffic.raw_bytes += raw_bytes;
-    traffic.whole_bytes += whole_bytes;
-    if (later) {
-      ++traffic.later_updates;
-      traffic.later_update_bytes += m.payload.size();
-      traffic.later_raw_bytes += raw_bytes;
-      traffic.later_whole_bytes += whole_bytes;
-    }
-  };
+  PatchTrafficMeter patch_traffic(config.measure_whole_patches);
   while (true) {
     const double now = clock.now_s();
     // What was sent during the last step, counted once.
@@ -310,7 +281,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       for (std::size_t k = views_before; k < r.agent->nbvLog().size(); ++k)
         run.nbv_times_s.push_back(r.agent->nbvLog()[k].result.total_time_s);
       for (agent::AgentMessage& m : r.agent->takeOutbox()) {
-        if (m.kind == agent::MessageKind::kPatch) recordPatchUpdate(*r.agent, m);
+        patch_traffic.record(*r.agent, m);
         if (network) network->agent_links[i].publish(m, network->transport->node(i));
         in_flight.push_back(std::move(m));
       }
@@ -355,6 +326,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       break;
     }
   }
+  result.patches = patch_traffic.traffic();
   if (radio_samples > 0) {
     result.links_up_fraction = links_up_sum / double(radio_samples);
     result.partitioned_fraction = double(partitioned_samples) / double(radio_samples);

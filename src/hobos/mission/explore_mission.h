@@ -19,6 +19,7 @@
 #include "hobos/agent/explorer_agent.h"
 #include "hobos/agent/fleet_link.h"
 #include "hobos/core/mesh.h"
+#include "hobos/mission/patch_traffic.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/net/net_config.h"
 #include "hobos/net/net_stats.h"
@@ -85,18 +86,6 @@ struct NetworkRun {
   net::RadioTrafficStats radio;      // its radio's (frames on the air, lost, airtime)
   agent::FleetLinkStats link;        // the agent's messages, by kind
   std::size_t versions_waiting = 0;  // patch versions received early, at the end
-};
-
-// The patch updates the robots sent (paper 000, Section IV-B: only the changed voxels).
-struct PatchTraffic {
-  std::size_t patches = 0;       // distinct patches sent
-  std::size_t updates = 0;       // updates sent (a patch fused or aligned later: again)
-  std::size_t update_bytes = 0;  // their payloads: the blocks changed since the last update
-  std::size_t raw_bytes = 0;     // the whole patches' voxels at each update, uncompressed
-  std::size_t whole_bytes = 0;   // the whole patches at each update, encoded (measure only)
-  // The same for the updates of patches sent before (fused or aligned again): only there do
-  // the delta updates differ from whole patches.
-  std::size_t later_updates = 0, later_update_bytes = 0, later_raw_bytes = 0, later_whole_bytes = 0;
 };
 
 struct CoverageSample {

@@ -47,8 +47,8 @@ struct AsioTransport::Impl : std::enable_shared_from_this<Impl> {
         start_time(std::chrono::steady_clock::now()) {
     if (transport.advertised_host.empty())
       throw InputError("AsioTransportConfig: advertised_host must be set");
-    if (!(transport.tick_period_s > 0.0))
-      throw InputError("AsioTransportConfig: tick_period_s must be > 0");
+    if (!(transport.tick_period_s >= 0.0))
+      throw InputError("AsioTransportConfig: tick_period_s must be >= 0");
     const auto bind_address = asio::ip::make_address(transport.bind_host);
     udp_socket.open(bind_address.is_v6() ? udp::v6() : udp::v4());
     udp_socket.set_option(asio::socket_base::reuse_address(true));
@@ -66,6 +66,7 @@ struct AsioTransport::Impl : std::enable_shared_from_this<Impl> {
   }
 
   double now_s() const {
+    if (transport.clock) return transport.clock();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   }
 
@@ -98,6 +99,7 @@ struct AsioTransport::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void scheduleTick() {
+    if (transport.tick_period_s == 0.0) return;
     timer.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(transport.tick_period_s)));
     timer.async_wait([self = shared_from_this()](const error_code& error) {
@@ -252,6 +254,10 @@ void AsioTransport::post(std::function<std::vector<NetAction>(HobosNetNode&, dou
     if (impl->stopped) return;
     impl->carryOut(request(*impl->node, impl->now_s()));
   });
+}
+
+void AsioTransport::tick() {
+  post([](HobosNetNode& node, double now_s) { return node.tick(now_s); });
 }
 
 std::uint16_t AsioTransport::udpPort() const {

@@ -25,7 +25,13 @@ struct AsioTransportConfig {
   // Where discovery datagrams go: the broadcast address on NetConfig::udp_port by default;
   // a list of unicast endpoints where broadcast is not available (e.g. loopback tests).
   std::vector<boost::asio::ip::udp::endpoint> discovery_targets;
-  double tick_period_s = 0.1;  // how often the node is ticked
+  // How often the node is ticked (wall time); 0: only when the owner calls tick() (e.g. at
+  // each step of a simulated clock).
+  double tick_period_s = 0.1;
+  // The node's time: seconds since the transport was built by default; a robot process of a
+  // simulated fleet gives the simulated clock its sim server shares (called on the
+  // io_context's thread).
+  std::function<double()> clock;
   // Frames waiting for one peer at most; more are dropped (that peer is slower than the rest).
   std::size_t max_pending_frames_per_peer = 256;
 };
@@ -53,6 +59,9 @@ class AsioTransport {
   // Runs `request` on the node (in the io_context's thread) and carries out its actions,
   // e.g. [](HobosNetNode& n, double t) { return n.sendPayload(2, bytes, t); }.
   void post(std::function<std::vector<NetAction>(HobosNetNode&, double now_s)> request);
+
+  // Ticks the node now (in the io_context's thread): discovery, queues, positions, fleet data.
+  void tick();
 
   [[nodiscard]] std::uint16_t udpPort() const;
   [[nodiscard]] std::uint16_t tcpPort() const;
