@@ -18,6 +18,12 @@ foreach(layer core tsdf manifold align query plan explore agent io sim mission n
   endif()
 endforeach()
 
+# The fleet test starts `hobos robot` processes.
+if(TARGET test_mission)
+  add_dependencies(test_mission hobos)
+  target_compile_definitions(test_mission PRIVATE HOBOS_CLI="$<TARGET_FILE:hobos>")
+endif()
+
 # The sensor tests count SIFT keypoints in simulated colour images.
 if(TARGET test_sim)
   target_link_libraries(test_sim PRIVATE opencv_features2d)
