@@ -88,3 +88,9 @@ hobos_warnings(net_codec_bench)
 add_executable(net_loopback_bench net_loopback_bench.cpp)
 target_link_libraries(net_loopback_bench PRIVATE hobos::net_transport CLI11::CLI11)
 hobos_warnings(net_loopback_bench)
+
+# deploy_bench: Potts-model area deployment against the geodesic Voronoi (Lloyd) baseline on the
+# HOBOS paper's U-shaped map and map with holes.
+add_executable(deploy_bench deploy_bench.cpp)
+target_link_libraries(deploy_bench PRIVATE hobos::deploy CLI11::CLI11)
+hobos_warnings(deploy_bench)

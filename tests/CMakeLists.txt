@@ -2,12 +2,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per layer folder, from every .cpp in it.
-foreach(layer core tsdf manifold align query plan explore agent io sim mission net)
+foreach(layer core tsdf manifold align query plan deploy explore agent io sim mission net)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
     if(layer STREQUAL "net")  # net is usable without mapping: its tests link only it
       target_link_libraries(test_${layer} PRIVATE hobos::net_transport GTest::gtest_main)
+    elseif(layer STREQUAL "deploy")  # deploy uses only core: its tests link only it
+      target_link_libraries(test_${layer} PRIVATE hobos::deploy GTest::gtest_main)
     else()
       target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
     endif()

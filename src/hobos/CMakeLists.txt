@@ -17,6 +17,8 @@ if(TARGET hobos_plan AND NOT "${OMPL_INCLUDE_DIRS}" STREQUAL "")
     target_include_directories(hobos_plan SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
   endif()
 endif()
+# Area deployment (Potts model, Voronoi baseline): a floor-plan grid of its own, only core.
+hobos_add_layer(deploy DEPS hobos::core)
 hobos_add_layer(explore DEPS hobos::plan PRIVATE PkgConfig::ZSTD)
 # HOBOSnet: uses only core; protobuf and libsodium stay private to its codec.
 hobos_add_layer(net DEPS hobos::core PRIVATE protobuf::libprotobuf PkgConfig::SODIUM)

@@ -1,0 +1,266 @@
+#include "hobos/deploy/potts_equalizer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "hobos/core/error.h"
+
+namespace hobos::deploy {
+namespace {
+
+// The sampler's running state: areas and centre-of-mass sums per region, updated per flip.
+class PottsSampler {
+ public:
+  PottsSampler(const FloorPlan& plan, Partition& partition, const PottsConfig& config,
+               std::mt19937_64& rng, const PottsFlipObserver& observer)
+      : plan_(plan),
+        partition_(partition),
+        config_(config),
+        rng_(rng),
+        observer_(observer),
+        regions_(static_cast<std::size_t>(partition.regions)),
+        mark_(static_cast<std::size_t>(plan.size()), 0) {
+    int claimed = 0;
+    for (int s = 0; s < plan.size(); ++s) {
+      const int l = label(s);
+      if (l < 0) continue;
+      add(s, l, +1);
+      ++claimed;
+    }
+    // Constraint 2's optimal area: "counting the number of grid squares in the search region
+    // and dividing by the number of agents".
+    optimal_area_ = partition.regions > 0 ? static_cast<double>(claimed) / partition.regions : 0.0;
+  }
+
+  [[nodiscard]] double optimalArea() const { return optimal_area_; }
+
+  [[nodiscard]] int areaSpread() const {
+    const auto [lo, hi] =
+        std::minmax_element(regions_.begin(), regions_.end(),
+                            [](const Region& a, const Region& b) { return a.area < b.area; });
+    return regions_.empty() ? 0 : hi->area - lo->area;
+  }
+
+  // One sequential scan over every square (the paper's pseudocode); returns the flips made.
+  std::int64_t sweep(double beta, PottsPhase phase, int sweep_index) {
+    std::int64_t flips = 0;
+    for (int s = 0; s < plan_.size(); ++s) {
+      const int from = label(s);
+      if (from < 0) continue;
+      // Constraint 2: only squares of a region larger than the optimal area.
+      if (!(regions_[static_cast<std::size_t>(from)].area > optimal_area_)) continue;
+      // The histogram of the labels in N(i), the 4-neighbours.
+      std::array<int, 4> labels{};
+      std::array<int, 4> counts{};
+      int entries = 0;
+      bool border = false;
+      plan_.forEachFreeNeighbour(s, [&](int n) {
+        const int l = label(n);
+        if (l < 0) return;
+        border = border || l != from;
+        for (int e = 0; e < entries; ++e) {
+          if (labels[static_cast<std::size_t>(e)] == l) {
+            ++counts[static_cast<std::size_t>(e)];
+            return;
+          }
+        }
+        labels[static_cast<std::size_t>(entries)] = l;
+        counts[static_cast<std::size_t>(entries++)] = 1;
+      });
+      // Constraint 1: only squares on a border between regions.
+      if (!border) continue;
+      // Constraint 3: squares far from their region's centre of mass are visited more often.
+      if (uniform_(rng_) >= visitProbability(s, from)) continue;
+      // Eq. (8) for each non-zero histogram entry, normalized; the label where the CDF first
+      // exceeds a uniform draw.
+      std::array<double, 4> weight{};
+      double total = 0.0;
+      for (int e = 0; e < entries; ++e) {
+        weight[static_cast<std::size_t>(e)] = std::exp(beta * counts[static_cast<std::size_t>(e)]);
+        total += weight[static_cast<std::size_t>(e)];
+      }
+      const double r = uniform_(rng_) * total;
+      int to = labels[static_cast<std::size_t>(entries - 1)];
+      double cdf = 0.0;
+      for (int e = 0; e < entries; ++e) {
+        cdf += weight[static_cast<std::size_t>(e)];
+        if (cdf > r) {
+          to = labels[static_cast<std::size_t>(e)];
+          break;
+        }
+      }
+      if (to == from) continue;
+      if (config_.keep_regions_contiguous && wouldCutRegion(s, from)) continue;
+      PottsFlip flip{phase,
+                     sweep_index,
+                     s,
+                     from,
+                     to,
+                     regions_[static_cast<std::size_t>(from)].area,
+                     regions_[static_cast<std::size_t>(to)].area,
+                     optimal_area_};
+      add(s, from, -1);
+      add(s, to, +1);
+      partition_.label[static_cast<std::size_t>(s)] = to;
+      ++flips;
+      if (observer_) observer_(flip, partition_);
+    }
+    return flips;
+  }
+
+ private:
+  struct Region {
+    int area = 0;
+    double sum_x = 0.0, sum_y = 0.0, sum_xx_yy = 0.0;
+  };
+
+  [[nodiscard]] int label(int s) const { return partition_.label[static_cast<std::size_t>(s)]; }
+
+  void add(int s, int l, int sign) {
+    Region& r = regions_[static_cast<std::size_t>(l)];
+    const double x = plan_.xOf(s);
+    const double y = plan_.yOf(s);
+    r.area += sign;
+    r.sum_x += sign * x;
+    r.sum_y += sign * y;
+    r.sum_xx_yy += sign * (x * x + y * y);
+  }
+
+  // Constraint 3's law: d / (ratio * r_g), clamped to [min_visit_probability, 1].
+  [[nodiscard]] double visitProbability(int s, int l) const {
+    const Region& r = regions_[static_cast<std::size_t>(l)];
+    const double cx = r.sum_x / r.area;
+    const double cy = r.sum_y / r.area;
+    const double gyration_sq = std::max(0.0, r.sum_xx_yy / r.area - cx * cx - cy * cy);
+    const double dx = plan_.xOf(s) - cx;
+    const double dy = plan_.yOf(s) - cy;
+    const double reference = config_.far_distance_ratio * std::sqrt(gyration_sq);
+    if (reference <= 0.0) return 1.0;
+    return std::clamp(std::sqrt(dx * dx + dy * dy) / reference, config_.min_visit_probability, 1.0);
+  }
+
+  [[nodiscard]] bool holds(int x, int y, int l) const {
+    return plan_.isFree(x, y) && label(plan_.index(x, y)) == l;
+  }
+
+  // Whether taking square s out of region l leaves l in more than one piece. First the 8
+  // squares around s: if its 4-neighbours in l are joined through that ring, l stays whole;
+  // otherwise a breadth-first search inside l (without s) from one of them must reach the
+  // others.
+  [[nodiscard]] bool wouldCutRegion(int s, int l) {
+    static constexpr std::array<int, 8> kRingDx = {0, 1, 1, 1, 0, -1, -1, -1};
+    static constexpr std::array<int, 8> kRingDy = {-1, -1, 0, 1, 1, 1, 0, -1};
+    const int x = plan_.xOf(s);
+    const int y = plan_.yOf(s);
+    std::array<bool, 8> in{};
+    int in_count = 0;
+    for (std::size_t k = 0; k < 8; ++k) {
+      in[k] = holds(x + kRingDx[k], y + kRingDy[k], l);
+      in_count += in[k] ? 1 : 0;
+    }
+    if (in_count == 8) return false;
+    // Runs of consecutive ring squares in l that hold a 4-neighbour (even k).
+    int runs_with_neighbour = 0;
+    const std::size_t start =
+        static_cast<std::size_t>(std::find(in.begin(), in.end(), false) - in.begin());
+    bool in_run = false, run_has_neighbour = false;
+    for (std::size_t step = 1; step <= 8; ++step) {
+      const std::size_t k = (start + step) % 8;
+      if (in[k]) {
+        in_run = true;
+        run_has_neighbour = run_has_neighbour || k % 2 == 0;
+      } else if (in_run) {
+        runs_with_neighbour += run_has_neighbour ? 1 : 0;
+        in_run = run_has_neighbour = false;
+      }
+    }
+    if (runs_with_neighbour <= 1) return false;
+    // The exact check inside the region.
+    std::vector<int> targets;
+    plan_.forEachFreeNeighbour(s, [&](int n) {
+      if (label(n) == l) targets.push_back(n);
+    });
+    ++stamp_;
+    mark_[static_cast<std::size_t>(s)] = stamp_;
+    queue_.assign(1, targets.front());
+    mark_[static_cast<std::size_t>(targets.front())] = stamp_;
+    std::size_t reached = 1;
+    for (std::size_t head = 0; head < queue_.size() && reached < targets.size(); ++head) {
+      plan_.forEachFreeNeighbour(queue_[head], [&](int n) {
+        if (mark_[static_cast<std::size_t>(n)] == stamp_ || label(n) != l) return;
+        mark_[static_cast<std::size_t>(n)] = stamp_;
+        queue_.push_back(n);
+        if (std::find(targets.begin(), targets.end(), n) != targets.end()) ++reached;
+      });
+    }
+    return reached < targets.size();
+  }
+
+  const FloorPlan& plan_;
+  Partition& partition_;
+  const PottsConfig& config_;
+  std::mt19937_64& rng_;
+  const PottsFlipObserver& observer_;
+  std::vector<Region> regions_;
+  double optimal_area_ = 0.0;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::vector<unsigned> mark_;
+  unsigned stamp_ = 0;
+  std::vector<int> queue_;
+};
+
+}  // namespace
+
+bool PottsConfig::isValid(std::string* error) const {
+  auto fail = [error](const char* why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (!std::isfinite(high_temperature_beta) || high_temperature_beta < 0.0)
+    return fail("high_temperature_beta must be finite and >= 0");
+  if (!std::isfinite(low_temperature_beta) || low_temperature_beta < 0.0)
+    return fail("low_temperature_beta must be finite and >= 0");
+  if (max_high_temperature_sweeps < 0) return fail("max_high_temperature_sweeps must be >= 0");
+  if (low_temperature_sweeps < 0) return fail("low_temperature_sweeps must be >= 0");
+  if (equalized_area_spread < 0) return fail("equalized_area_spread must be >= 0");
+  if (!std::isfinite(far_distance_ratio) || far_distance_ratio <= 0.0)
+    return fail("far_distance_ratio must be finite and > 0");
+  if (!(min_visit_probability >= 0.0 && min_visit_probability <= 1.0))
+    return fail("min_visit_probability must be in [0, 1]");
+  return true;
+}
+
+PottsStats equalizeAreas(const FloorPlan& plan, Partition& partition, const PottsConfig& config,
+                         std::mt19937_64& rng, const PottsFlipObserver& observer) {
+  std::string error;
+  if (!config.isValid(&error)) throw InputError("Potts config: " + error);
+  if (partition.label.size() != static_cast<std::size_t>(plan.size()))
+    throw InputError("Potts: the partition has " + std::to_string(partition.label.size()) +
+                     " labels for a plan of " + std::to_string(plan.size()) + " squares");
+  for (const int l : partition.label)
+    if (l >= partition.regions)
+      throw InputError("Potts: label " + std::to_string(l) + " but only " +
+                       std::to_string(partition.regions) + " regions");
+  PottsSampler sampler(plan, partition, config, rng, observer);
+  PottsStats stats;
+  stats.optimal_area = sampler.optimalArea();
+  // High temperature (small beta) until the areas are nearly equal.
+  while (sampler.areaSpread() > config.equalized_area_spread &&
+         stats.high_temperature_sweeps < config.max_high_temperature_sweeps) {
+    stats.high_temperature_flips += sampler.sweep(
+        config.high_temperature_beta, PottsPhase::kHighTemperature, stats.high_temperature_sweeps);
+    ++stats.high_temperature_sweeps;
+  }
+  stats.equalized = sampler.areaSpread() <= config.equalized_area_spread;
+  // Low temperature (high beta) smooths the borders.
+  for (; stats.low_temperature_sweeps < config.low_temperature_sweeps;
+       ++stats.low_temperature_sweeps)
+    stats.low_temperature_flips += sampler.sweep(
+        config.low_temperature_beta, PottsPhase::kLowTemperature, stats.low_temperature_sweeps);
+  return stats;
+}
+
+}  // namespace hobos::deploy

@@ -1,0 +1,81 @@
+#pragma once
+// Area equalization by the Potts model (HOBOS paper, "Area Equalization", Eq. 8):
+//   p(x_i) = 1/Z exp(beta * sum_{x_j in N(x_i)} 1[x_i = x_j]),
+// sampled by a sequential-scan Gibbs sampler under the paper's three constraints:
+//   1. only squares on the border between regions change label;
+//   2. a square changes label only if its region is larger than the optimal area (claimed
+//      squares / agents);
+//   3. squares further from their region's centre of mass are updated more often.
+// The schedule: many sweeps at high temperature (small beta) until the areas are nearly
+// equal, then smoothing sweeps at low temperature (high beta).
+//
+// The paper gives neither the betas, the sweep counts nor the law of constraint 3; the
+// defaults below are this project's and say so.
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+
+#include "hobos/deploy/floor_plan.h"
+#include "hobos/deploy/partition.h"
+
+namespace hobos::deploy {
+
+struct PottsConfig {
+  // High temperature ("small beta"; paper gives no value) and at most this many sweeps
+  // ("many times"; paper gives no count).
+  double high_temperature_beta = 0.5;
+  int max_high_temperature_sweeps = 4000;
+  // The areas count as "nearly equalized", ending the high-temperature phase, when the largest
+  // and the smallest region differ by at most this many squares (not in the paper). 1 is the
+  // least possible when the claimed squares are not a multiple of the agents.
+  int equalized_area_spread = 1;
+  // Low temperature ("high beta"; paper gives no value) and its sweep count (not in the paper).
+  double low_temperature_beta = 3.0;
+  int low_temperature_sweeps = 30;
+  // Constraint 3 (paper gives no law): a border square at distance d from its region's centre
+  // of mass is visited in a sweep with probability
+  //   clamp(d / (far_distance_ratio * r_g), min_visit_probability, 1),
+  // r_g being the region's radius of gyration.
+  double far_distance_ratio = 1.0;
+  double min_visit_probability = 0.1;
+  // A flip that would cut its region in two is not made. The paper is silent: its constraints
+  // "try to make the covered regions contiguous"; this keeps them so.
+  bool keep_regions_contiguous = true;
+
+  [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+enum class PottsPhase : std::uint8_t { kHighTemperature, kLowTemperature };
+
+// One label change, reported to an observer after it is made.
+struct PottsFlip {
+  PottsPhase phase = PottsPhase::kHighTemperature;
+  int sweep = 0;   // within the phase
+  int square = 0;  // row-major index
+  int from = 0;    // the region it left
+  int to = 0;      // the region it joined
+  int from_area_before = 0;
+  int to_area_before = 0;
+  double optimal_area = 0.0;
+};
+
+// Called after every flip with the partition as it is after the flip.
+using PottsFlipObserver = std::function<void(const PottsFlip&, const Partition&)>;
+
+struct PottsStats {
+  double optimal_area = 0.0;
+  int high_temperature_sweeps = 0;
+  int low_temperature_sweeps = 0;
+  std::int64_t high_temperature_flips = 0;
+  std::int64_t low_temperature_flips = 0;
+  bool equalized = false;  // the high-temperature phase reached equalized_area_spread
+};
+
+// Runs the schedule on `partition` (its regions 4-contiguous if keep_regions_contiguous is to
+// hold; squares with kUnclaimed keep it). Throws InputError for an invalid config.
+PottsStats equalizeAreas(const FloorPlan& plan, Partition& partition, const PottsConfig& config,
+                         std::mt19937_64& rng, const PottsFlipObserver& observer = {});
+
+}  // namespace hobos::deploy
