@@ -4,7 +4,7 @@
 // agent squares, and the grown start the Potts model improves on. Prints, per map and agent
 // count, the median over seeds of the area imbalance (largest / smallest region), the
 // coefficient of variation of the areas, the boundary length and the time, and how many runs
-// gave contiguous regions.
+// gave contiguous regions; the worst imbalance over the seeds as well.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -53,9 +53,10 @@ struct Runs {
 
 void printRow(const char* map, int agents, const char* method, const Runs& r, int seeds,
               bool with_sweeps) {
-  std::printf("| %s | %d | %s | %.3f | %.4f | %d/%d | %.0f | %.1f | %s |\n", map, agents, method,
-              median(r.imbalance), median(r.cv), r.contiguous, seeds, median(r.boundary),
-              median(r.time_ms),
+  std::printf("| %s | %d | %s | %.3f | %.3f | %.4f | %d/%d | %.0f | %.1f | %s |\n", map, agents,
+              method, median(r.imbalance),
+              *std::max_element(r.imbalance.begin(), r.imbalance.end()), median(r.cv), r.contiguous,
+              seeds, median(r.boundary), median(r.time_ms),
               with_sweeps ? std::to_string(static_cast<int>(median(r.sweeps))).c_str() : "-");
 }
 
@@ -78,6 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-high-sweeps", config.potts.max_high_temperature_sweeps,
                  "high-temperature sweeps at most");
   app.add_option("--low-sweeps", config.potts.low_temperature_sweeps, "low-temperature sweeps");
+  app.add_option("--low-slack", config.potts.low_temperature_area_slack,
+                 "smoothing may take a region this many squares below the optimal area");
   app.add_option("--lloyd-iterations", voronoi.max_iterations, "Lloyd steps at most");
   CLI11_PARSE(app, argc, argv);
 

@@ -45,13 +45,13 @@ class PottsSampler {
   }
 
   // One sequential scan over every square (the paper's pseudocode); returns the flips made.
-  std::int64_t sweep(double beta, PottsPhase phase, int sweep_index) {
+  std::int64_t sweep(double beta, double min_area_exclusive, PottsPhase phase, int sweep_index) {
     std::int64_t flips = 0;
     for (int s = 0; s < plan_.size(); ++s) {
       const int from = label(s);
       if (from < 0) continue;
-      // Constraint 2: only squares of a region larger than the optimal area.
-      if (!(regions_[static_cast<std::size_t>(from)].area > optimal_area_)) continue;
+      // Constraint 2: only squares of a region larger than the optimal area (less the slack).
+      if (!(regions_[static_cast<std::size_t>(from)].area > min_area_exclusive)) continue;
       // The histogram of the labels in N(i), the 4-neighbours.
       std::array<int, 4> labels{};
       std::array<int, 4> counts{};
@@ -225,6 +225,7 @@ bool PottsConfig::isValid(std::string* error) const {
     return fail("low_temperature_beta must be finite and >= 0");
   if (max_high_temperature_sweeps < 0) return fail("max_high_temperature_sweeps must be >= 0");
   if (low_temperature_sweeps < 0) return fail("low_temperature_sweeps must be >= 0");
+  if (low_temperature_area_slack < 0) return fail("low_temperature_area_slack must be >= 0");
   if (equalized_area_spread < 0) return fail("equalized_area_spread must be >= 0");
   if (!std::isfinite(far_distance_ratio) || far_distance_ratio <= 0.0)
     return fail("far_distance_ratio must be finite and > 0");
@@ -250,8 +251,9 @@ PottsStats equalizeAreas(const FloorPlan& plan, Partition& partition, const Pott
   // High temperature (small beta) until the areas are nearly equal.
   while (sampler.areaSpread() > config.equalized_area_spread &&
          stats.high_temperature_sweeps < config.max_high_temperature_sweeps) {
-    stats.high_temperature_flips += sampler.sweep(
-        config.high_temperature_beta, PottsPhase::kHighTemperature, stats.high_temperature_sweeps);
+    stats.high_temperature_flips +=
+        sampler.sweep(config.high_temperature_beta, stats.optimal_area,
+                      PottsPhase::kHighTemperature, stats.high_temperature_sweeps);
     ++stats.high_temperature_sweeps;
   }
   stats.equalized = sampler.areaSpread() <= config.equalized_area_spread;
@@ -259,7 +261,8 @@ PottsStats equalizeAreas(const FloorPlan& plan, Partition& partition, const Pott
   for (; stats.low_temperature_sweeps < config.low_temperature_sweeps;
        ++stats.low_temperature_sweeps)
     stats.low_temperature_flips += sampler.sweep(
-        config.low_temperature_beta, PottsPhase::kLowTemperature, stats.low_temperature_sweeps);
+        config.low_temperature_beta, stats.optimal_area - config.low_temperature_area_slack,
+        PottsPhase::kLowTemperature, stats.low_temperature_sweeps);
   return stats;
 }
 

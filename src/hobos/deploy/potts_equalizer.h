@@ -24,16 +24,22 @@ namespace hobos::deploy {
 
 struct PottsConfig {
   // High temperature ("small beta"; paper gives no value) and at most this many sweeps
-  // ("many times"; paper gives no count).
-  double high_temperature_beta = 0.5;
+  // ("many times"; paper gives no count). Small against the low temperature's beta; 0.5
+  // equalizes as well but leaves rougher borders (docs/benchmarks.md).
+  double high_temperature_beta = 1.0;
   int max_high_temperature_sweeps = 4000;
   // The areas count as "nearly equalized", ending the high-temperature phase, when the largest
   // and the smallest region differ by at most this many squares (not in the paper). 1 is the
   // least possible when the claimed squares are not a multiple of the agents.
   int equalized_area_spread = 1;
   // Low temperature ("high beta"; paper gives no value) and its sweep count (not in the paper).
-  double low_temperature_beta = 3.0;
-  int low_temperature_sweeps = 30;
+  double low_temperature_beta = 4.0;
+  int low_temperature_sweeps = 50;
+  // Not in the paper: during smoothing, constraint 2 lets a square leave a region larger than
+  // the optimal area minus this many squares. 0 is the paper's constraint; with it, areas that
+  // are exactly equal (an optimal area that is a whole number) can no longer change and the
+  // smoothing does nothing.
+  int low_temperature_area_slack = 0;
   // Constraint 3 (paper gives no law): a border square at distance d from its region's centre
   // of mass is visited in a sweep with probability
   //   clamp(d / (far_distance_ratio * r_g), min_visit_probability, 1),
