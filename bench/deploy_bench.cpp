@@ -85,9 +85,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::printf(
-      "| map | agents | method | imbalance max/min | area CV | contiguous | boundary length | "
-      "time (ms) | high-T sweeps or Lloyd steps |\n| --- | --- | --- | --- | --- | --- | --- | --- "
-      "| --- |\n");
+      "| map | agents | method | imbalance max/min | worst imbalance | area CV | contiguous | "
+      "boundary length | time (ms) | high-T sweeps or Lloyd steps |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& [name, plan] :
        {std::pair<const char*, FloorPlan>{"U", uShapedFloorPlan()},
         std::pair<const char*, FloorPlan>{"holes", floorPlanWithHoles()}}) {
