@@ -4,7 +4,8 @@
 // agent squares, and the grown start the Potts model improves on. Prints, per map and agent
 // count, the median over seeds of the area imbalance (largest / smallest region), the
 // coefficient of variation of the areas, the boundary length and the time, and how many runs
-// gave contiguous regions; the worst imbalance over the seeds as well.
+// gave contiguous regions; the worst imbalance and the worst spread (largest minus smallest
+// area) over the seeds as well.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -39,10 +40,11 @@ double median(std::vector<double> v) {
 }
 
 struct Runs {
-  std::vector<double> imbalance, cv, boundary, time_ms, sweeps;
+  std::vector<double> imbalance, cv, boundary, time_ms, sweeps, spread;
   int contiguous = 0;
   void add(const PartitionMetrics& m, double time_s, double sweep_count = 0.0) {
     imbalance.push_back(m.imbalance);
+    spread.push_back(m.max_area - m.min_area);
     cv.push_back(m.area_cv);
     boundary.push_back(m.boundary_length);
     time_ms.push_back(1e3 * time_s);
@@ -53,9 +55,10 @@ struct Runs {
 
 void printRow(const char* map, int agents, const char* method, const Runs& r, int seeds,
               bool with_sweeps) {
-  std::printf("| %s | %d | %s | %.3f | %.3f | %.4f | %d/%d | %.0f | %.1f | %s |\n", map, agents,
-              method, median(r.imbalance),
-              *std::max_element(r.imbalance.begin(), r.imbalance.end()), median(r.cv), r.contiguous,
+  std::printf("| %s | %d | %s | %.3f | %.3f | %.0f | %.4f | %d/%d | %.0f | %.1f | %s |\n", map,
+              agents, method, median(r.imbalance),
+              *std::max_element(r.imbalance.begin(), r.imbalance.end()),
+              *std::max_element(r.spread.begin(), r.spread.end()), median(r.cv), r.contiguous,
               seeds, median(r.boundary), median(r.time_ms),
               with_sweeps ? std::to_string(static_cast<int>(median(r.sweeps))).c_str() : "-");
 }
@@ -85,9 +88,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::printf(
-      "| map | agents | method | imbalance max/min | worst imbalance | area CV | contiguous | "
-      "boundary length | time (ms) | high-T sweeps or Lloyd steps |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+      "| map | agents | method | imbalance max/min | worst imbalance | worst spread (squares) | "
+      "area CV | contiguous | boundary length | time (ms) | high-T sweeps or Lloyd steps |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& [name, plan] :
        {std::pair<const char*, FloorPlan>{"U", uShapedFloorPlan()},
         std::pair<const char*, FloorPlan>{"holes", floorPlanWithHoles()}}) {

@@ -177,11 +177,11 @@ TEST(PottsConstraints, VisitLawGatesEveryFlip) {
 // areas, and then no region is larger than the optimal area, so smoothing cannot flip anything:
 // spread 0, imbalance 1 exactly. Otherwise smoothing moves squares out of regions above the
 // optimal area only, so the smallest region keeps floor(optimal) squares, but a region can gain:
-// measured over 30 seeds (deploy_bench --seeds 30) the worst was a spread of 5 squares,
-// imbalance 1.104 (holes, 50 agents, 48.24 squares each). Asserted with margin: a spread of at
-// most 8 squares and an imbalance of at most 1.2.
-constexpr int kMaxAreaSpread = 8;
-constexpr double kMaxImbalance = 1.2;
+// measured over seeds 1-100 (default config), the worst spread was 8 squares (holes, 20
+// agents, 120.6 squares each) and the worst imbalance 1.125 (holes, 50 agents, 48.24 each).
+// Asserted with margin: a spread of at most 12 squares and an imbalance of at most 1.25.
+constexpr int kMaxAreaSpread = 12;
+constexpr double kMaxImbalance = 1.25;
 
 class PottsOnPaperMaps : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 
