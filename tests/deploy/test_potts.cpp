@@ -124,14 +124,20 @@ TEST_P(PottsConstraints, HoldAtEveryFlip) {
         if (::testing::Test::HasFatalFailure()) throw std::runtime_error("constraint broken");
       });
   EXPECT_EQ(checker.flips(), d.potts.high_temperature_flips + d.potts.low_temperature_flips);
-  EXPECT_GT(d.potts.high_temperature_flips, 0);
+  // Unless the grown start is already equal to within a square, the high temperature flips.
+  const std::vector<int> start = reference.grown.areas();
+  if (*std::max_element(start.begin(), start.end()) -
+          *std::min_element(start.begin(), start.end()) >
+      config.potts.equalized_area_spread) {
+    EXPECT_GT(d.potts.high_temperature_flips, 0);
+  }
   // Replays the same for a seed.
   EXPECT_EQ(d.equalized.label, reference.equalized.label);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperMaps, PottsConstraints,
                          ::testing::Combine(::testing::Values("U", "holes"),
-                                            ::testing::Values(3, 10, 50)));
+                                            ::testing::Values(2, 3, 5, 10, 20, 50)));
 
 TEST(PottsConstraints, FarSquaresAreVisitedMoreOften) {
   // Constraint 3: the squares that flip at high temperature lie further from their region's
