@@ -170,6 +170,7 @@ RobotReport runRobotProcess(RobotId id, const FleetConfig& config,
   report.map_mesh = agent.map().mesh();
   for (const auto& [key, patch] : agent.map().publicMap().patches())
     report.public_patches.push_back(key);
+  report.alignments = agent.alignments();
   if (agent.config().align_patches)
     for (const auto& [time_s, T_world_robot] : agent.correctedTrajectory())
       report.corrected_trajectory.push_back({time_s, T_world_robot});

@@ -109,6 +109,74 @@ TriangleMesh meshOf(const json& j) {
   return mesh;
 }
 
+json transformJson(const Transform& T) {
+  std::vector<double> v;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) v.push_back(T.matrix()(r, c));
+  return v;
+}
+Transform transformOf(const json& j) {
+  const auto v = j.get<std::array<double, 12>>();
+  Transform T = Transform::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = v[std::size_t(4 * r + c)];
+  if (!T.matrix().allFinite()) throw InputError("a pose that is not finite");
+  return T;
+}
+
+json alignmentJson(const align::AlignmentRecord& r) {
+  json moved = json::array();
+  for (const PatchKey& k : r.moved_patches) moved.push_back({k.robot, k.patch});
+  json j = {{"candidate", {r.candidate.robot, r.candidate.patch}},
+            {"outcome", int(r.outcome)},
+            {"icp_status", int(r.icp.status)},
+            {"fitness", r.icp.fitness},
+            {"inlier_rmse_m", r.icp.inlier_rmse_m},
+            {"T_correction", transformJson(r.T_correction)},
+            {"T_corr", transformJson(r.T_corr)},
+            {"compute_time_s", r.compute_time_s},
+            {"map_thread_time_s", r.map_thread_time_s},
+            {"graph_solve_s", r.graph_solve.time_s},
+            {"moved_patches", moved}};
+  if (r.reference)
+    j["reference"] = {{"key", {r.reference->key.robot, r.reference->key.patch}},
+                      {"own", r.reference->own},
+                      {"overlap_m3", r.reference->overlap_m3},
+                      {"overlap_fraction", r.reference->overlap_fraction}};
+  return j;
+}
+
+PatchKey patchKeyOf(const json& j) {
+  const auto v = j.get<std::array<std::uint32_t, 2>>();
+  return {RobotId(v[0]), v[1]};
+}
+
+align::AlignmentRecord alignmentOf(const json& j) {
+  align::AlignmentRecord r;
+  r.candidate = patchKeyOf(j.at("candidate"));
+  const int outcome = j.at("outcome").get<int>(), status = j.at("icp_status").get<int>();
+  if (outcome < 0 || outcome > int(align::AlignmentOutcome::kFused) || status < 0 ||
+      status > int(align::IcpStatus::kLowFitness))
+    throw InputError("an alignment with an unknown outcome or ICP status");
+  r.outcome = align::AlignmentOutcome(outcome);
+  r.icp.status = align::IcpStatus(status);
+  r.icp.fitness = finite(j, "fitness");
+  r.icp.inlier_rmse_m = finite(j, "inlier_rmse_m");
+  r.T_correction = transformOf(j.at("T_correction"));
+  r.T_corr = transformOf(j.at("T_corr"));
+  r.compute_time_s = finite(j, "compute_time_s");
+  r.map_thread_time_s = finite(j, "map_thread_time_s");
+  r.graph_solve.time_s = finite(j, "graph_solve_s");
+  for (const json& k : j.at("moved_patches")) r.moved_patches.push_back(patchKeyOf(k));
+  if (j.contains("reference")) {
+    const json& ref = j.at("reference");
+    r.reference =
+        align::ReferenceMatch{patchKeyOf(ref.at("key")), ref.at("own").get<bool>(), Aabb{},
+                              finite(ref, "overlap_m3"), finite(ref, "overlap_fraction")};
+  }
+  return r;
+}
+
 // Opens a frame: MessagePack, the version, the kind expected; errors name the source.
 template <typename Decode>
 auto unpack(std::span<const std::uint8_t> bytes, Kind kind, const std::string& source,
@@ -186,11 +254,14 @@ std::vector<std::uint8_t> encode(const RobotReport& m) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) trajectory.push_back(p.T_world_robot.matrix()(r, c));
   }
+  json alignments = json::array();
+  for (const align::AlignmentRecord& r : m.alignments) alignments.push_back(alignmentJson(r));
   std::vector<std::uint32_t> keys;
   for (const PatchKey& k : m.public_patches) keys.insert(keys.end(), {k.robot, k.patch});
   return pack(Kind::kReport, {{"map_mesh", meshJson(m.map_mesh)},
                               {"own_mesh", meshJson(m.own_mesh)},
                               {"corrected_trajectory", blob(trajectory)},
+                              {"alignments", alignments},
                               {"nbv_times_s", m.nbv_times_s},
                               {"views_planned", m.views_planned},
                               {"views_failed", m.views_failed},
@@ -286,6 +357,7 @@ RobotReport decodeReport(std::span<const std::uint8_t> bytes, const std::string&
         for (int c = 0; c < 4; ++c) T.matrix()(r, c) = trajectory[i + 1 + std::size_t(4 * r + c)];
       m.corrected_trajectory.push_back({trajectory[i], T});
     }
+    for (const json& a : j.at("alignments")) m.alignments.push_back(alignmentOf(a));
     m.nbv_times_s = j.at("nbv_times_s").get<std::vector<double>>();
     m.views_planned = j.at("views_planned").get<int>();
     m.views_failed = j.at("views_failed").get<int>();

@@ -70,6 +70,10 @@ struct RobotReport {
   TriangleMesh map_mesh;  // private and public patches, world frame
   TriangleMesh own_mesh;  // its private patches
   std::vector<StampedPose> corrected_trajectory;
+  // Algorithm 1's records: what alignments.csv and metrics.json show (the candidate, its
+  // reference and overlap, outcome, ICP status, fitness and residual, the correction, the
+  // times, the patches the pose graph moved).
+  std::vector<align::AlignmentRecord> alignments;
   std::vector<double> nbv_times_s;
   int views_planned = 0, views_failed = 0;
   std::string done_reason;

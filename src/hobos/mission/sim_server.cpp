@@ -265,6 +265,7 @@ FleetMissionResult runSimServer(const sim::World& world, const FleetConfig& conf
     RobotReport& report = *fleet.reports[i];
     run.mesh = std::move(report.map_mesh);
     run.corrected_trajectory = report.corrected_trajectory;
+    run.alignments = report.alignments;
     run.nbv_times_s = report.nbv_times_s;
     run.views_planned = report.views_planned;
     run.views_failed = report.views_failed;
