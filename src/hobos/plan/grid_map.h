@@ -11,6 +11,8 @@
 #include <optional>
 #include <vector>
 
+#include "hobos/core/types.h"
+
 namespace hobos::plan {
 
 inline constexpr double kInfiniteCost = std::numeric_limits<double>::infinity();
@@ -69,6 +71,10 @@ class GridMap {
   [[nodiscard]] double resolution() const { return resolution_; }
   // Cell containing a position in metres; nullopt for NaN, infinite or out-of-range positions.
   [[nodiscard]] std::optional<Cell> cellAt(double x_m, double y_m) const;
+  // The centre of a cell in metres (x, y).
+  [[nodiscard]] Eigen::Vector2d centerOf(Cell c) const {
+    return {origin_x_ + (c.x + 0.5) * resolution_, origin_y_ + (c.y + 0.5) * resolution_};
+  }
 
   // Sets a cell. A free cell's cost is clamped to at least kFreeCost; an infinite cost makes it
   // occupied. Returns false (and changes nothing) for an out-of-range cell or a NaN cost. When

@@ -1,0 +1,212 @@
+#include "hobos/agent/stop_navigator.h"
+
+#include <cmath>
+
+#include "hobos/core/error.h"
+
+namespace hobos::agent {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+
+}  // namespace
+
+bool StopNavigatorConfig::isValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (!tracker.isValid(error)) return false;
+  if (!(robot_radius_m >= 0.0)) return fail("robot_radius_m must be >= 0");
+  if (!(look_turn_rate_rps > 0.0)) return fail("look_turn_rate_rps must be > 0");
+  if (!(stop_tolerance_m > 0.0)) return fail("stop_tolerance_m must be > 0");
+  if (!(ir_halt_m >= 0.0 && ir_block_m >= ir_halt_m)) return fail("0 <= ir_halt_m <= ir_block_m");
+  if (!(block_memory_s > 0.0)) return fail("block_memory_s must be > 0");
+  if (max_plan_failures < 1) return fail("max_plan_failures must be >= 1");
+  if (!(retry_after_s >= 0.0)) return fail("retry_after_s must be >= 0");
+  if (!(stall_timeout_s > 0.0)) return fail("stall_timeout_s must be > 0");
+  return true;
+}
+
+StopNavigator::StopNavigator(const plan::GridMap& floor_plan,
+                             std::vector<Eigen::Vector2d> stops_world,
+                             const StopNavigatorConfig& config)
+    : config_(config),
+      known_(floor_plan),
+      tracker_(config.tracker),
+      stops_(std::move(stops_world)) {
+  std::string error;
+  if (!config.isValid(&error)) throw InputError("stop navigator: " + error);
+  if (floor_plan.size() == 0) throw InputError("stop navigator: an empty floor plan");
+  // The plan's obstacles grown by the robot's radius: the robot's centre must stay out.
+  const int r = int(std::ceil(config.robot_radius_m / floor_plan.resolution()));
+  for (int y = 0; y < floor_plan.height(); ++y)
+    for (int x = 0; x < floor_plan.width(); ++x) {
+      if (floor_plan.state({x, y}) != plan::CellState::kOccupied) continue;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx)
+          if (dx * dx + dy * dy <= r * r) known_.set({x + dx, y + dy}, plan::CellState::kOccupied);
+    }
+  planner_ = std::make_unique<plan::DStarLite>(known_);
+  if (stops_.empty()) state_ = NavigationState::kDone;
+}
+
+std::optional<plan::Cell> StopNavigator::nearestFree(plan::Cell c) const {
+  const plan::GridMap& map = planner_->map();
+  for (int ring = 0; ring < std::max(map.width(), map.height()); ++ring)
+    for (int dy = -ring; dy <= ring; ++dy)
+      for (int dx = -ring; dx <= ring; ++dx) {
+        if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
+        const plan::Cell n{c.x + dx, c.y + dy};
+        if (map.inBounds(n) && map.traversable(n)) return n;
+      }
+  return std::nullopt;
+}
+
+bool StopNavigator::planToStop(const sim::Pose2d& pose) {
+  const plan::GridMap& map = planner_->map();
+  const auto here = map.cellAt(pose.x_m, pose.y_m);
+  const auto there = map.cellAt(stops_[next_].x(), stops_[next_].y());
+  const auto start = here ? nearestFree(*here) : std::nullopt;
+  const auto goal = there ? nearestFree(*there) : std::nullopt;
+  planned_ = start && goal && planner_->plan(*start, *goal);
+  path_.clear();
+  if (!planned_) return false;
+  for (const plan::Cell& c : planner_->path()) {
+    const Eigen::Vector2d p = map.centerOf(c);
+    path_.emplace_back(p.x(), p.y(), 0.0);
+  }
+  tracker_.setPath(path_);
+  return true;
+}
+
+void StopNavigator::nextStop(bool reached) {
+  (reached ? reached_ : skipped_)++;
+  ++next_;
+  planned_ = false;
+  failures_ = 0;
+  failed_at_s_ = -1e300;
+  best_distance_m_ = 1e300;
+  path_.clear();
+  state_ = next_ < stops_.size() ? NavigationState::kDriving : NavigationState::kDone;
+}
+
+void StopNavigator::setCells(plan::Cell center, bool blocked,
+                             std::vector<plan::CellChange>* changes) {
+  const plan::GridMap& map = planner_->map();
+  const int r = int(std::ceil(config_.robot_radius_m / map.resolution()));
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      const plan::Cell c{center.x + dx, center.y + dy};
+      if (dx * dx + dy * dy > r * r || !map.inBounds(c)) continue;
+      if (known_.state(c) == plan::CellState::kOccupied) continue;  // on the plan anyway
+      // Blocked while any remembered mark covers it.
+      bool covered = blocked;
+      for (int ey = -r; ey <= r && !covered; ++ey)
+        for (int ex = -r; ex <= r && !covered; ++ex)
+          covered = ex * ex + ey * ey <= r * r && sensed_.contains(map.index({c.x + ex, c.y + ey}));
+      const plan::CellState want = covered ? plan::CellState::kOccupied : plan::CellState::kFree;
+      if (map.state(c) != want) changes->push_back({c, want, plan::kFreeCost});
+    }
+}
+
+void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
+                                 const std::vector<RangeReading>& readings) {
+  std::vector<plan::CellChange> changes;
+  const Transform T_world_robot = sim::toTransform(pose, 0.0);
+  for (const RangeReading& r : readings) {
+    if (!r.range_m || *r.range_m > config_.ir_block_m) continue;
+    const Transform T = T_world_robot * r.T_robot_sensor;
+    const Vec3d hit = T * Vec3d(*r.range_m, 0, 0);
+    const auto cell = planner_->map().cellAt(hit.x(), hit.y());
+    if (!cell) continue;
+    const int index = planner_->map().index(*cell);
+    const bool fresh = !sensed_.contains(index);
+    sensed_[index] = time_s;
+    if (fresh) {
+      ++sensed_total_;
+      setCells(*cell, true, &changes);
+    }
+  }
+  // Marks older than the memory are forgotten: the person walked on.
+  std::vector<int> old;
+  for (const auto& [index, when] : sensed_)
+    if (time_s - when > config_.block_memory_s) old.push_back(index);
+  for (const int index : old) {
+    sensed_.erase(index);
+    setCells(planner_->map().cell(index), false, &changes);
+  }
+  if (changes.empty()) return;
+  if (!planned_) {
+    for (const plan::CellChange& c : changes) planner_->updateCell(c);
+    return;
+  }
+  if (const auto here = planner_->map().cellAt(pose.x_m, pose.y_m)) planner_->moveStart(*here);
+  ++replans_;
+  const bool ok = planner_->update(changes);
+  path_.clear();
+  if (!ok) {  // planned again after retry_after_s
+    planned_ = false;
+    failed_at_s_ = time_s;
+    ++failures_;
+    return;
+  }
+  for (const plan::Cell& c : planner_->path()) {
+    const Eigen::Vector2d p = planner_->map().centerOf(c);
+    path_.emplace_back(p.x(), p.y(), 0.0);
+  }
+  tracker_.setPath(path_);
+}
+
+sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
+                                  const std::vector<RangeReading>& readings) {
+  if (state_ == NavigationState::kDone) return {};
+  markReadings(time_s, pose, readings);
+  // Something right ahead: stop and turn away from the nearer side.
+  for (std::size_t i = 0; i < readings.size(); ++i)
+    if (readings[i].range_m && *readings[i].range_m < config_.ir_halt_m &&
+        state_ == NavigationState::kDriving) {
+      const double side = readings[i].T_robot_sensor.translation().y();
+      return {0.0, side >= 0.0 ? -config_.look_turn_rate_rps : config_.look_turn_rate_rps};
+    }
+  if (state_ == NavigationState::kLooking) {
+    turned_rad_ += std::abs(sim::wrapAngle(pose.yaw_rad - last_yaw_rad_));
+    last_yaw_rad_ = pose.yaw_rad;
+    if (turned_rad_ >= kTwoPi) {
+      nextStop(true);
+      return {};
+    }
+    return {0.0, config_.look_turn_rate_rps};
+  }
+  const double distance = (Eigen::Vector2d(pose.x_m, pose.y_m) - stops_[next_]).norm();
+  if (distance < best_distance_m_ - 0.1) {
+    best_distance_m_ = distance;
+    progress_time_s_ = time_s;
+  } else if (time_s - progress_time_s_ > config_.stall_timeout_s) {
+    nextStop(false);
+    return {};
+  }
+  if (!planned_) {
+    if (time_s - failed_at_s_ < config_.retry_after_s) return {};
+    if (!planToStop(pose)) {
+      failed_at_s_ = time_s;
+      if (++failures_ >= config_.max_plan_failures) nextStop(false);
+      return {};
+    }
+  }
+  const plan::TrackingCommand command = tracker_.update(pose);
+  if (distance < config_.stop_tolerance_m || command.done) {
+    if (!config_.look_around) {
+      nextStop(true);
+      return {};
+    }
+    state_ = NavigationState::kLooking;
+    turned_rad_ = 0.0;
+    last_yaw_rad_ = pose.yaw_rad;
+    return {0.0, config_.look_turn_rate_rps};
+  }
+  return command.velocity;
+}
+
+}  // namespace hobos::agent

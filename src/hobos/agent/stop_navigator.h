@@ -1,0 +1,93 @@
+#pragma once
+// How a scavenger robot gets round its region (HOBOS paper, "Path Planning and Navigation"):
+// it drives from stop to stop of its coverage tour with D* Lite on a grid of the floor plan.
+// Cells the plan does not show are free (the optimistic style); what the infrared sensors
+// meet on the way (people, furniture not on the plan) is marked blocked, and D* Lite repairs
+// the path instead of planning anew. People walk on, so a mark is forgotten after a while.
+// At each stop the robot turns once on the spot, so that its camera sees all round. A stop
+// it cannot reach (after max_plan_failures plans, or no progress for stall_timeout_s) is
+// skipped.
+
+#include <array>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hobos/plan/dstar_lite.h"
+#include "hobos/plan/path_tracker.h"
+
+namespace hobos::agent {
+
+struct StopNavigatorConfig {
+  plan::PathTrackerConfig tracker;
+  double robot_radius_m = 0.25;  // blocked cells of the plan and of the sensors grow by this
+  bool look_around = true;       // a full turn at each stop
+  double look_turn_rate_rps = 0.8;
+  double stop_tolerance_m = 0.3;  // a stop is reached this close
+  double ir_block_m = 0.6;        // readings closer than this mark the cell they hit
+  double ir_halt_m = 0.25;        // closer than this: stop and turn away from it
+  double block_memory_s = 8.0;    // a sensed mark is forgotten after this long
+  int max_plan_failures = 3;
+  double retry_after_s = 2.0;  // a failed plan is tried again after this long (people move)
+  double stall_timeout_s = 30.0;
+  [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+// One infrared reading: where the sensor is on the robot and what it measured (none: nothing
+// within range).
+struct RangeReading {
+  Transform T_robot_sensor = Transform::Identity();  // beam along the sensor's +x
+  std::optional<double> range_m;
+};
+
+enum class NavigationState : std::uint8_t { kDriving, kLooking, kDone };
+
+class StopNavigator {
+ public:
+  // `floor_plan`: the known map (its geometry set, occupied cells blocked); `stops_world`: the
+  // tour, in order. Throws InputError for an invalid config or an empty plan.
+  StopNavigator(const plan::GridMap& floor_plan, std::vector<Eigen::Vector2d> stops_world,
+                const StopNavigatorConfig& config = {});
+
+  // The velocity until the next call, from the pose and the latest readings.
+  [[nodiscard]] sim::Velocity step(double time_s, const sim::Pose2d& pose,
+                                   const std::vector<RangeReading>& readings);
+
+  [[nodiscard]] NavigationState state() const { return state_; }
+  [[nodiscard]] bool done() const { return state_ == NavigationState::kDone; }
+  [[nodiscard]] std::size_t stopsReached() const { return reached_; }
+  [[nodiscard]] std::size_t stopsSkipped() const { return skipped_; }
+  [[nodiscard]] std::size_t replans() const { return replans_; }
+  [[nodiscard]] std::size_t cellsSensed() const { return sensed_total_; }
+  // The path being followed (world x, y), empty when none.
+  [[nodiscard]] const std::vector<Vec3d>& path() const { return path_; }
+  [[nodiscard]] const plan::GridMap& map() const { return planner_->map(); }
+
+ private:
+  [[nodiscard]] std::optional<plan::Cell> nearestFree(plan::Cell c) const;
+  bool planToStop(const sim::Pose2d& pose);
+  void nextStop(bool reached);
+  void markReadings(double time_s, const sim::Pose2d& pose,
+                    const std::vector<RangeReading>& readings);
+  void forgetOld(double time_s);
+  void setCells(plan::Cell center, bool blocked, std::vector<plan::CellChange>* changes);
+
+  StopNavigatorConfig config_;
+  plan::GridMap known_;  // the floor plan grown by the robot radius
+  std::unique_ptr<plan::DStarLite> planner_;
+  plan::PathTracker tracker_;
+  std::vector<Eigen::Vector2d> stops_;
+  std::size_t next_ = 0, reached_ = 0, skipped_ = 0, replans_ = 0, sensed_total_ = 0;
+  NavigationState state_ = NavigationState::kDriving;
+  bool planned_ = false;
+  int failures_ = 0;
+  double failed_at_s_ = -1e300;
+  double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
+  double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
+  std::map<int, double> sensed_;  // cell index -> when it was last sensed blocked
+  std::vector<Vec3d> path_;
+};
+
+}  // namespace hobos::agent

@@ -1,0 +1,105 @@
+// The scavenger robot's navigation: from stop to stop with D* Lite on the floor plan, round an
+// obstacle the plan does not show (sensed by its infrared pair, in the simulator), looking
+// round at each stop, never touching anything.
+
+#include <gtest/gtest.h>
+
+#include "hobos/agent/stop_navigator.h"
+#include "hobos/core/error.h"
+#include "hobos/sim/diff_drive.h"
+#include "hobos/sim/mesh_shapes.h"
+#include "hobos/sim/proximity_sensors.h"
+#include "hobos/sim/ray_caster.h"
+
+namespace hobos::agent {
+namespace {
+
+// An 8 m x 4 m room on a 0.1 m plan: its walls blocked, nothing else.
+plan::GridMap roomPlan() {
+  plan::GridMap map(80, 40);
+  map.setGeometry(0.1, 0.0, 0.0);
+  for (int x = 0; x < 80; ++x) {
+    map.set({x, 0}, plan::CellState::kOccupied);
+    map.set({x, 39}, plan::CellState::kOccupied);
+  }
+  for (int y = 0; y < 40; ++y) {
+    map.set({0, y}, plan::CellState::kOccupied);
+    map.set({79, y}, plan::CellState::kOccupied);
+  }
+  return map;
+}
+
+struct DriveResult {
+  std::size_t reached = 0, skipped = 0, sensed = 0, replans = 0;
+  bool collided = false;
+  double closest_to_obstacle_m = 1e9;
+  double time_s = 0.0;
+};
+
+// Drives the simulated robot with the navigator until done (or 200 s); the world has the
+// room's walls and, if given, a column of radius 0.3 m the plan does not show.
+DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen::Vector2d> column) {
+  sim::WorldMesh world = sim::boxMesh(Vec3d(0.05, 0.05, 0), Vec3d(7.95, 3.95, 1.5), "room", true);
+  if (column) world.append(sim::cylinderMesh(Vec3d(column->x(), column->y(), 0), 0.3, 1.5, "col"));
+  const sim::RayCaster caster(world);
+  sim::DiffDriveConfig body;
+  sim::DiffDriveRobot robot(body, {0.8, 2.0, 0.0});
+  std::vector<sim::ProximitySensor> sensors;
+  for (const auto& c : sim::hobosInfraredPair()) sensors.emplace_back(c);
+  StopNavigatorConfig config;
+  config.tracker.reference_speed_mps = config.tracker.max_speed_mps = 0.3;
+  StopNavigator navigator(roomPlan(), stops, config);
+  DriveResult run;
+  const double dt = 0.05;
+  std::uint64_t tick = 0;
+  for (; run.time_s < 200.0 && !navigator.done(); run.time_s += dt, ++tick) {
+    std::vector<RangeReading> readings;
+    for (const sim::ProximitySensor& s : sensors)
+      readings.push_back({s.config().T_robot_sensor, s.read(caster, robot.T_world_base(), tick)});
+    const sim::Velocity v = navigator.step(run.time_s, robot.pose(), readings);
+    const sim::StepResult step = robot.step(dt, v, caster);
+    run.collided = run.collided || step.collided;
+    if (column)
+      run.closest_to_obstacle_m =
+          std::min(run.closest_to_obstacle_m,
+                   (Eigen::Vector2d(robot.pose().x_m, robot.pose().y_m) - *column).norm() - 0.3);
+  }
+  run.reached = navigator.stopsReached();
+  run.skipped = navigator.stopsSkipped();
+  run.sensed = navigator.cellsSensed();
+  run.replans = navigator.replans();
+  return run;
+}
+
+TEST(StopNavigator, VisitsEveryStopAndLooksRound) {
+  const DriveResult run = drive({{3.0, 1.0}, {6.5, 3.0}, {1.5, 3.0}}, std::nullopt);
+  std::printf("  %zu stops in %.1f s\n", run.reached, run.time_s);
+  EXPECT_EQ(run.reached, 3U);
+  EXPECT_EQ(run.skipped, 0U);
+  EXPECT_FALSE(run.collided);
+  EXPECT_LT(run.time_s, 120.0);
+}
+
+TEST(StopNavigator, GoesRoundAnObstacleThePlanDoesNotShow) {
+  // The column stands on the straight line to the stop.
+  const DriveResult run = drive({{6.5, 2.0}}, Eigen::Vector2d(3.5, 2.0));
+  std::printf("  reached %zu in %.1f s, %zu cells sensed, %zu repairs, %.2f m from it at least\n",
+              run.reached, run.time_s, run.sensed, run.replans, run.closest_to_obstacle_m);
+  EXPECT_EQ(run.reached, 1U);
+  EXPECT_FALSE(run.collided);
+  EXPECT_GT(run.sensed, 0U);
+  EXPECT_GT(run.replans, 0U);
+  EXPECT_GT(run.closest_to_obstacle_m, 0.05);
+}
+
+TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAreRefused) {
+  const DriveResult run = drive({{7.99, 2.0}}, std::nullopt);
+  EXPECT_EQ(run.reached, 1U);
+  StopNavigatorConfig bad;
+  bad.ir_halt_m = 1.0;  // beyond ir_block_m
+  EXPECT_THROW(StopNavigator(roomPlan(), {{1, 1}}, bad), InputError);
+  EXPECT_THROW(StopNavigator(plan::GridMap(), {{1, 1}}), InputError);
+}
+
+}  // namespace
+}  // namespace hobos::agent
