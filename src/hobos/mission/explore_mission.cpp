@@ -10,115 +10,11 @@
 #include "hobos/core/error.h"
 #include "hobos/explore/cell_status.h"
 #include "hobos/mission/explore_scene.h"
-#include "hobos/sim/counter_rng.h"
 #include "hobos/sim/sim_clock.h"
 
 namespace hobos::mission {
 
-namespace {
-
-// The simulator's radio as the transport's link model: links recomputed from the robots' true
-// antenna positions (RadioModel::update), losses from its deterministic draws.
-class SimRadioLinks final : public net::RadioLinks {
- public:
-  explicit SimRadioLinks(const sim::RadioModel& model) : model_(model) {}
-  [[nodiscard]] net::RadioHop hop(std::size_t from, std::size_t to) const override {
-    const sim::RadioLink& link = model_.link(RobotId(from), RobotId(to));
-    return {link.up, link.bandwidth_bps, link.latency_s};
-  }
-  [[nodiscard]] bool packetThrough(std::size_t from, std::size_t to,
-                                   std::uint64_t index) const override {
-    return model_.deliver(RobotId(from), RobotId(to), index);
-  }
-
- private:
-  const sim::RadioModel& model_;
-};
-
-// Groups of robots that reach each other, directly or through others, on the current links.
-int connectedGroups(const sim::RadioModel& model) {
-  const int n = model.robotCount();
-  std::vector<int> group(std::size_t(n), -1);
-  int groups = 0;
-  for (int start = 0; start < n; ++start) {
-    if (group[std::size_t(start)] >= 0) continue;
-    std::vector<int> stack{start};
-    group[std::size_t(start)] = groups;
-    while (!stack.empty()) {
-      const int a = stack.back();
-      stack.pop_back();
-      for (int b = 0; b < n; ++b)
-        if (group[std::size_t(b)] < 0 && model.connected(RobotId(a), RobotId(b))) {
-          group[std::size_t(b)] = groups;
-          stack.push_back(b);
-        }
-    }
-    ++groups;
-  }
-  return groups;
-}
-
-// The simulated fleet's key, from the mission's seed (every robot holds it).
-net::FleetAuthKey fleetKey(std::uint64_t seed) {
-  std::array<std::uint8_t, net::FleetAuthKey::kBytes> bytes{};
-  for (std::size_t k = 0; k < bytes.size(); ++k)
-    bytes[k] = std::uint8_t(sim::counterBits(sim::streamKey(seed, 0x4B4559), k) & 0xFF);
-  return net::FleetAuthKey::fromBytes(bytes);
-}
-
-// HOBOSnet for the mission's robots: node i is robot i, on the radio of `mode`.
-struct FleetNetwork {
-  sim::RadioModel model;
-  std::unique_ptr<net::RadioLinks> links;
-  std::unique_ptr<net::RadioTransport> transport;
-  std::vector<agent::FleetLink> agent_links;
-  sim::Rate state_rate;
-};
-
-std::unique_ptr<FleetNetwork> makeFleetNetwork(const ExploreMissionConfig& config,
-                                               const sim::SimClock& clock) {
-  auto network = std::make_unique<FleetNetwork>(
-      FleetNetwork{sim::RadioModel(config.radio_model, config.robots, config.seed, clock.step_ns()),
-                   nullptr,
-                   nullptr,
-                   {},
-                   clock.rate(1.0 / config.state_period_s)});
-  net::NetConfig net_config = config.net;
-  net::RadioTransportConfig transport_config = config.radio_transport;
-  if (config.radio == RadioMode::kIdeal) {
-    network->links = std::make_unique<net::IdealRadioLinks>();
-    net_config.tick_budget_bytes = std::numeric_limits<std::size_t>::max() / 2;  // no limit
-    transport_config.broadcast_bandwidth_bps = std::numeric_limits<double>::infinity();
-  } else {
-    network->links = std::make_unique<SimRadioLinks>(network->model);
-  }
-  net_config.fleet_robots.clear();
-  for (int i = 0; i < config.robots; ++i) net_config.fleet_robots.push_back(RobotId(i));
-  const net::FleetAuthKey key = fleetKey(config.seed);
-  std::vector<net::HobosNetNode> nodes;
-  for (int i = 0; i < config.robots; ++i) {
-    nodes.emplace_back(net_config, RobotId(i),
-                       net::NetAddress{"robot" + std::to_string(i), net_config.tcp_port}, key);
-    network->agent_links.emplace_back(RobotId(i));
-  }
-  network->transport =
-      std::make_unique<net::RadioTransport>(transport_config, std::move(nodes), *network->links);
-  return network;
-}
-
-}  // namespace
-
-const char* toString(RadioMode mode) {
-  switch (mode) {
-    case RadioMode::kIdeal:
-      return "ideal";
-    case RadioMode::kRange:
-      return "range";
-    case RadioMode::kInProcess:
-      return "in-process";
-  }
-  return "?";
-}
+namespace {}  // namespace
 
 bool ExploreMissionConfig::isValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
@@ -194,31 +90,25 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
   std::vector<agent::AgentMessage> in_flight;
   std::vector<DepthImage> depths(robots.size());
   result.radio = config.radio;
-  const std::unique_ptr<FleetNetwork> network =
-      config.radio == RadioMode::kInProcess ? nullptr : makeFleetNetwork(config, clock);
-  std::vector<Vec3d> antennas_world(robots.size());
-  std::size_t radio_samples = 0, partitioned_samples = 0;
-  double links_up_sum = 0.0;
+  std::unique_ptr<SimFleetNetwork> network;
+  std::vector<agent::FleetLink> agent_links;
+  if (config.radio != RadioMode::kInProcess) {
+    network = std::make_unique<SimFleetNetwork>(
+        SimFleetNetworkConfig{config.radio, config.robots, config.seed, config.radio_model,
+                              config.net, config.radio_transport, config.antenna_height_m},
+        clock.step_ns());
+    for (int i = 0; i < config.robots; ++i) agent_links.emplace_back(RobotId(i));
+  }
+  const sim::Rate state_rate = clock.rate(1.0 / config.state_period_s);
   const auto updateRadio = [&] {
-    if (config.radio != RadioMode::kRange) return;
-    for (std::size_t i = 0; i < robots.size(); ++i)
-      antennas_world[i] = robots[i].sim.body.T_world_base() * Vec3d(0, 0, config.antenna_height_m);
-    if (!network->model.update(clock.tick(), antennas_world, caster)) return;
-    const int groups = connectedGroups(network->model);
-    const std::size_t n = robots.size();
-    std::size_t up = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j)
-        up += network->model.connected(RobotId(i), RobotId(j));
-    ++radio_samples;
-    links_up_sum += n > 1 ? double(up) / double(n * (n - 1) / 2) : 1.0;
-    partitioned_samples += groups > 1;
-    result.max_partitions = std::max(result.max_partitions, groups);
+    std::vector<Transform> bases;
+    for (const Robot& r : robots) bases.push_back(r.sim.body.T_world_base());
+    network->updateLinks(clock.tick(), bases, caster);
   };
   if (network) {
     // The robots find each other (the first discovery turn) before the first step.
     updateRadio();
-    network->transport->tick(clock.now_s());
+    network->transport().tick(clock.now_s());
   }
   PatchTrafficMeter patch_traffic(config.measure_whole_patches);
   while (true) {
@@ -235,10 +125,10 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     } else {
       // Over HOBOSnet: what reached each robot by now.
       updateRadio();
-      network->transport->advanceTo(now);
+      network->transport().advanceTo(now);
       for (std::size_t i = 0; i < robots.size(); ++i) {
-        agent::FleetLink& link = network->agent_links[i];
-        for (const net::NetAction& action : network->transport->takeDelivered(i))
+        agent::FleetLink& link = agent_links[i];
+        for (const net::NetAction& action : network->transport().takeDelivered(i))
           link.receive(action, now);
         std::vector<agent::AgentMessage> received = link.takeReceived();
         // In the order the in-process link hands them (by sender; each sender's in order).
@@ -282,7 +172,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
         run.nbv_times_s.push_back(r.agent->nbvLog()[k].result.total_time_s);
       for (agent::AgentMessage& m : r.agent->takeOutbox()) {
         patch_traffic.record(*r.agent, m);
-        if (network) network->agent_links[i].publish(m, network->transport->node(i));
+        if (network) agent_links[i].publish(m, network->transport().node(i));
         in_flight.push_back(std::move(m));
       }
       all_done = all_done && (r.agent->done() || run.collided);
@@ -295,14 +185,14 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       // The HOBOS paper's state update (general info) to the fleet, then every node's tick:
       // discovery, store-carry-forward, positions, fleet data (on ideal links all of it
       // arrives now, for the next step).
-      if (network->state_rate.due(clock.tick()))
+      if (state_rate.due(clock.tick()))
         for (std::size_t i = 0; i < robots.size(); ++i) {
           const sim::Pose2d estimate = robots[i].sim.odometry.estimate();
           const Vec3d position(estimate.x_m, estimate.y_m, robots[i].sim.body.config().floor_z_m);
-          network->transport->handle(
-              i, network->transport->node(i).broadcastState({position, now}, now), now);
+          network->transport().handle(
+              i, network->transport().node(i).broadcastState({position, now}, now), now);
         }
-      network->transport->tick(now);
+      network->transport().tick(now);
     }
     clock.advance();
     if (coverage_rate.due(clock.tick()) || all_done) {
@@ -327,9 +217,10 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     }
   }
   result.patches = patch_traffic.traffic();
-  if (radio_samples > 0) {
-    result.links_up_fraction = links_up_sum / double(radio_samples);
-    result.partitioned_fraction = double(partitioned_samples) / double(radio_samples);
+  if (network) {
+    result.links_up_fraction = network->linkStats().links_up_fraction;
+    result.partitioned_fraction = network->linkStats().partitioned_fraction;
+    result.max_partitions = network->linkStats().max_partitions;
   }
   result.sim_time_s = clock.now_s();
   result.wall_time_s =
@@ -341,8 +232,8 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     run.dropped_messages = a.droppedMessages();
     if (network)
       run.network =
-          NetworkRun{network->transport->node(i).stats(), network->transport->traffic(i),
-                     network->agent_links[i].stats(), network->agent_links[i].versionsWaiting()};
+          NetworkRun{network->transport().node(i).stats(), network->transport().traffic(i),
+                     agent_links[i].stats(), agent_links[i].versionsWaiting()};
     for (const agent::NbvRecord& r : a.nbvLog())
       (r.result.found ? run.views_planned : run.views_failed)++;
     run.mesh = a.map().mesh();

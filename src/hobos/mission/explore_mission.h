@@ -20,6 +20,7 @@
 #include "hobos/agent/fleet_link.h"
 #include "hobos/core/mesh.h"
 #include "hobos/mission/patch_traffic.h"
+#include "hobos/mission/sim_fleet_network.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/net/net_config.h"
 #include "hobos/net/net_stats.h"
@@ -31,20 +32,6 @@
 #include "hobos/sim/world.h"
 
 namespace hobos::mission {
-
-// How the robots' messages travel.
-enum class RadioMode : std::uint8_t {
-  // HOBOSnet over links that are always up, without bandwidth limit, delay or loss: every
-  // message reaches every robot at the step it was sent, through the whole protocol.
-  kIdeal,
-  // HOBOSnet over the simulator's radio (sim/radio.h): range, walls, bandwidth, latency, loss.
-  kRange,
-  // No network: each message handed to every other agent at the next step (the reference
-  // that kIdeal must reproduce).
-  kInProcess,
-};
-
-[[nodiscard]] const char* toString(RadioMode mode);
 
 struct ExploreMissionConfig {
   int robots = 3;

@@ -70,7 +70,8 @@ std::vector<T> unblob(const json& j, const char* field) {
     throw InputError(std::string(field) + " holds " + std::to_string(bytes.size()) +
                      " bytes, not a whole number of values");
   std::vector<T> values(bytes.size() / sizeof(T));
-  if (!values.empty()) std::memcpy(values.data(), bytes.data(), bytes.size());
+  // Plain values (floats, Eigen vectors of them, index triples) copied byte for byte.
+  if (!values.empty()) std::memcpy(static_cast<void*>(values.data()), bytes.data(), bytes.size());
   return values;
 }
 
