@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per layer folder, from every .cpp in it.
-foreach(layer core tsdf manifold align query plan deploy explore agent io sim mission net)
+foreach(layer core tsdf manifold align query plan deploy vision explore agent io sim mission net)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(test_sources)
     add_executable(test_${layer} ${test_sources})
@@ -10,6 +10,8 @@ foreach(layer core tsdf manifold align query plan deploy explore agent io sim mi
       target_link_libraries(test_${layer} PRIVATE hobos::net_transport GTest::gtest_main)
     elseif(layer STREQUAL "deploy")  # deploy uses only core: its tests link only it
       target_link_libraries(test_${layer} PRIVATE hobos::deploy GTest::gtest_main)
+    elseif(layer STREQUAL "vision")  # vision uses only core and OpenCV; sim renders test objects
+      target_link_libraries(test_${layer} PRIVATE hobos::vision hobos::sim GTest::gtest_main)
     else()
       target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
     endif()
@@ -29,6 +31,13 @@ endif()
 # The sensor tests count SIFT keypoints in simulated colour images.
 if(TARGET test_sim)
   target_link_libraries(test_sim PRIVATE opencv_features2d)
+endif()
+
+# The vision tests read real images from the shared data folder when it is there (HOBOS_DATA, or
+# ../shared/data beside the source tree); without it they skip.
+if(TARGET test_vision)
+  target_compile_definitions(test_vision
+                             PRIVATE HOBOS_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
 
 # libFuzzer targets (HOBOS_FUZZ=ON with Clang): fuzz_frame_decoder for HOBOSnet's frames.

@@ -19,6 +19,9 @@ if(TARGET hobos_plan AND NOT "${OMPL_INCLUDE_DIRS}" STREQUAL "")
 endif()
 # Area deployment (Potts model, Voronoi baseline): a floor-plan grid of its own, only core.
 hobos_add_layer(deploy DEPS hobos::core)
+# Vision localization and object recognition (SIFT, HMM, planar essential matrix): core and
+# OpenCV only; OpenCV types stay out of its public headers.
+hobos_add_layer(vision DEPS hobos::core ${OpenCV_LIBS})
 hobos_add_layer(explore DEPS hobos::plan PRIVATE PkgConfig::ZSTD)
 # HOBOSnet: uses only core; protobuf and libsodium stay private to its codec.
 hobos_add_layer(net DEPS hobos::core PRIVATE protobuf::libprotobuf PkgConfig::SODIUM)
