@@ -89,6 +89,69 @@ double medianParallax(double theta_rad, std::span<const NormalizedCorrespondence
   return angles[angles.size() / 2];
 }
 
+Mat3d essentialOf(double theta_rad, double direction_rad) {
+  const Vec3d t(std::sin(direction_rad), 0.0, std::cos(direction_rad));
+  Mat3d t_hat;
+  t_hat << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
+  return t_hat * rotationAboutY(theta_rad);
+}
+
+// Signed Sampson residuals of Eq. (5) for E(theta, direction).
+Eigen::VectorXd sampsonResiduals(double theta_rad, double direction_rad,
+                                 std::span<const NormalizedCorrespondence> points) {
+  const Mat3d E = essentialOf(theta_rad, direction_rad);
+  Eigen::VectorXd r(Eigen::Index(points.size()));
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vec3d x1 = homogeneous(points[k].first), x2 = homogeneous(points[k].second);
+    const Vec3d Ex1 = E * x1, Etx2 = E.transpose() * x2;
+    const double g = std::sqrt(Ex1.x() * Ex1.x() + Ex1.y() * Ex1.y() + Etx2.x() * Etx2.x() +
+                               Etx2.y() * Etx2.y());
+    r(Eigen::Index(k)) = g > 0.0 ? x2.dot(Ex1) / g : 0.0;
+  }
+  return r;
+}
+
+// Levenberg-Marquardt over the two parameters of planar motion (theta and the direction of t
+// in the x-z plane), minimizing the summed squared Sampson distances; numeric derivatives.
+void refineBySampson(std::span<const NormalizedCorrespondence> points, double* theta_rad,
+                     double* direction_rad) {
+  double lambda = 1e-3;
+  Eigen::VectorXd r = sampsonResiduals(*theta_rad, *direction_rad, points);
+  double cost = r.squaredNorm();
+  constexpr double kStep = 1e-7;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Eigen::MatrixXd J(r.size(), 2);
+    J.col(0) = (sampsonResiduals(*theta_rad + kStep, *direction_rad, points) -
+                sampsonResiduals(*theta_rad - kStep, *direction_rad, points)) /
+               (2.0 * kStep);
+    J.col(1) = (sampsonResiduals(*theta_rad, *direction_rad + kStep, points) -
+                sampsonResiduals(*theta_rad, *direction_rad - kStep, points)) /
+               (2.0 * kStep);
+    const Eigen::Matrix2d JtJ = J.transpose() * J;
+    const Eigen::Vector2d Jtr = J.transpose() * r;
+    bool improved = false;
+    while (lambda < 1e8) {
+      Eigen::Matrix2d damped = JtJ;
+      damped.diagonal() *= 1.0 + lambda;
+      const Eigen::Vector2d step = -damped.ldlt().solve(Jtr);
+      const Eigen::VectorXd r_new =
+          sampsonResiduals(*theta_rad + step(0), *direction_rad + step(1), points);
+      if (step.allFinite() && r_new.squaredNorm() < cost) {
+        *theta_rad += step(0);
+        *direction_rad += step(1);
+        r = r_new;
+        const double old_cost = cost;
+        cost = r.squaredNorm();
+        lambda = std::max(lambda * 0.3, 1e-9);
+        improved = old_cost - cost > 1e-12 * old_cost;
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!improved) break;
+  }
+}
+
 void checkInput(std::span<const NormalizedCorrespondence> points) {
   if (points.size() < 4)
     throw InputError("estimatePlanarMotion: " + std::to_string(points.size()) +
@@ -165,9 +228,14 @@ PlanarMotion estimatePlanarMotion(std::span<const NormalizedCorrespondence> poin
   // [cos; sin] = [t_z, -t_x; t_x, t_z] [e21; e23] / (t_x^2 + t_z^2), then made unit (noise).
   const double c = (t_z * e21 - t_x * e23) / t_norm_sq;
   const double s = (t_x * e21 + t_z * e23) / t_norm_sq;
-  const double theta = std::atan2(s, c);
+  double theta = std::atan2(s, c);
+  double direction = std::atan2(t_x, t_z);
+  // Not in the paper (config.refine_by_sampson): the two motion parameters refined by the
+  // Sampson distance, the first-order geometric error, instead of Eq. (5)'s algebraic one.
+  if (config.refine_by_sampson) refineBySampson(points, &theta, &direction);
+  theta = std::remainder(theta, 2.0 * M_PI);
   const Mat3d R = rotationAboutY(theta);
-  const Vec3d t_unit = Vec3d(t_x, 0.0, t_z).normalized();
+  const Vec3d t_unit(std::sin(direction), 0.0, std::cos(direction));
   // The twisted pair: a rotation by pi about t gives the same E up to sign.
   const Mat3d R_twisted = (2.0 * t_unit * t_unit.transpose() - Mat3d::Identity()) * R;
 

@@ -18,10 +18,11 @@
 // ((u - c_x) / f_x, (v - c_y) / f_y).
 //
 // The four-entry matrix is the least-squares solution of Eq. (5) over all correspondences
-// (at least four). Its four decompositions (R_y(theta), +-t) and the "twisted pair"
-// (R_t(pi) R_y(theta), +-t) are ranked by the positive depth constraint: the one that puts
-// the most points in front of both cameras is chosen. The twisted pair flips the y axis, so
-// it is never a ground robot's motion; it is kept as the paper's fourth candidate.
+// (at least four), optionally refined by the Sampson distance (PlanarMotionConfig). Its four
+// decompositions (R_y(theta), +-t) and the "twisted pair" (R_t(pi) R_y(theta), +-t) are ranked by
+// the positive depth constraint: the one that puts the most points in front of both cameras is
+// chosen. The twisted pair flips the y axis, so it is never a ground robot's motion; it is kept as
+// the paper's fourth candidate.
 //
 // Degenerate data: when the rotation alone explains the image motion (no translation, or all
 // points far away), translation is not observable: the result is flagged, theta comes from a
@@ -81,6 +82,9 @@ struct PlanarMotionConfig {
   // Translation counts as not observable when the median image motion left after the best
   // rotation-only fit is below this (radians of bearing; 0.002 is 1.2 px at f = 585 px).
   double min_parallax_rad = 0.002;
+  // Refine theta and the direction of t by minimizing the Sampson distance from the least
+  // squares solution (not in the paper; false gives the paper's least squares alone).
+  bool refine_by_sampson = true;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
