@@ -94,3 +94,9 @@ hobos_warnings(net_loopback_bench)
 add_executable(deploy_bench deploy_bench.cpp)
 target_link_libraries(deploy_bench PRIVATE hobos::deploy CLI11::CLI11)
 hobos_warnings(deploy_bench)
+
+# vision_bench: Markov localization (HMM, Eqs. 1-4) against the naive best-view match on the
+# 7-Scenes redkitchen sequence, with simulated occlusions by people.
+add_executable(vision_bench vision_bench.cpp)
+target_link_libraries(vision_bench PRIVATE hobos::vision hobos::io CLI11::CLI11)
+hobos_warnings(vision_bench)
