@@ -9,6 +9,7 @@
 
 #include "hobos/core/error.h"
 #include "hobos/vision/planar_essential.h"
+#include "hobos/vision/view_offset.h"
 
 namespace hobos::vision {
 namespace {
@@ -209,6 +210,56 @@ TEST(PlanarEssentialTest, RansacRejectsWrongMatches) {
   EXPECT_GT(std::abs(plain.theta_rad - truth.theta_rad) +
                 angleBetween(plain.t_second_first_unit, truth.t()),
             2.0 * kDeg);
+}
+
+// The offset from a view end to end: keypoints of random 3-D points, each with its own random
+// descriptor, projected with intrinsics into the view and the current camera; a tenth of the
+// current keypoints carry a wrong descriptor's position.
+TEST(ViewOffsetTest, RecoversTheOffsetFromMatchedKeypoints) {
+  std::mt19937_64 rng(17);
+  const PinholeIntrinsics K{640, 480, 500.0, 500.0, 320.0, 240.0};
+  const PlanarTruth truth{-12.0 * kDeg, 110.0 * kDeg, 0.5};
+  const Mat3d R = rotationAboutY(truth.theta_rad);
+  std::uniform_real_distribution<double> lateral(-4.0, 4.0), height(-1.0, 1.5), depth(2.0, 12.0);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::normal_distribution<double> noise_px(0.0, 0.5);
+  ImageFeatures view, current;
+  while (view.size() < 150) {
+    const Vec3d X1(lateral(rng), height(rng), depth(rng));
+    const Vec3d X2 = R * X1 + truth.t();
+    if (X2.z() < 1.0) continue;
+    const double u1 = K.fx_px * X1.x() / X1.z() + K.cx_px, v1 = K.fy_px * X1.y() / X1.z() + K.cy_px;
+    const double u2 = K.fx_px * X2.x() / X2.z() + K.cx_px, v2 = K.fy_px * X2.y() / X2.z() + K.cy_px;
+    if (u1 < 0 || u1 > 639 || v1 < 0 || v1 > 479 || u2 < 0 || u2 > 639 || v2 < 0 || v2 > 479)
+      continue;
+    const bool wrong = view.size() % 10 == 0;
+    view.keypoints.push_back({float(u1 + noise_px(rng)), float(v1 + noise_px(rng)), 2, 0, 1, 0});
+    current.keypoints.push_back({wrong ? float(640 * unit(rng)) : float(u2 + noise_px(rng)),
+                                 wrong ? float(480 * unit(rng)) : float(v2 + noise_px(rng)), 2, 0,
+                                 1, 0});
+    for (int k = 0; k < kSiftDescriptorLength; ++k) {
+      const float d = unit(rng);
+      view.descriptors.push_back(d);
+      current.descriptors.push_back(d);
+    }
+  }
+  const PlanarRansacResult offset = estimateOffsetFromView(view, current, K);
+  ASSERT_TRUE(offset.found);
+  EXPECT_GE(offset.inlier_count, 125);
+  EXPECT_LE(offset.inlier_count, 138);  // 135 right matches; a wrong one may fit by chance
+  EXPECT_NEAR(offset.motion.theta_rad, truth.theta_rad, 1.0 * kDeg);
+  EXPECT_LT(angleBetween(offset.motion.t_second_first_unit, truth.t()), 6.0 * kDeg);
+
+  // Fewer than four matches: a clear error.
+  ImageFeatures unrelated = current;
+  for (float& d : unrelated.descriptors) d = unit(rng);
+  try {
+    (void)estimateOffsetFromView(view, unrelated, K);
+    FAIL() << "an offset from no matches";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 4"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)viewCorrespondences(view, current, PinholeIntrinsics{}), InputError);
 }
 
 }  // namespace

@@ -29,6 +29,7 @@
 #include "hobos/vision/feature_matching.h"
 #include "hobos/vision/image_file.h"
 #include "hobos/vision/planar_essential.h"
+#include "hobos/vision/view_offset.h"
 #include "vision_test_data.h"
 
 namespace hobos::vision {
@@ -76,13 +77,7 @@ TEST(SevenScenesPlanarTest, LevelledPairsGiveTheRecordedPlanarMotion) {
         extractSiftFeatures(readGreyImageFile(sevenScenesFrame(a, "color.jpg")));
     const ImageFeatures second =
         extractSiftFeatures(readGreyImageFile(sevenScenesFrame(b, "color.jpg")));
-    std::vector<NormalizedCorrespondence> raw;
-    for (const FeatureMatch& m : matchFeatures(first, second)) {
-      const SiftKeypoint& k1 = first.keypoints[std::size_t(m.query_index)];
-      const SiftKeypoint& k2 = second.keypoints[std::size_t(m.train_index)];
-      raw.push_back(
-          {normalizedImagePoint(K, k1.u_px, k1.v_px), normalizedImagePoint(K, k2.u_px, k2.v_px)});
-    }
+    const std::vector<NormalizedCorrespondence> raw = viewCorrespondences(first, second, K);
     ASSERT_GE(raw.size(), 30u) << a << "-" << b;
 
     // The recorded relative motion X_second = R X_first + t, and the same between the levelled
@@ -96,9 +91,10 @@ TEST(SevenScenesPlanarTest, LevelledPairsGiveTheRecordedPlanarMotion) {
     ASSERT_LT(Eigen::AngleAxisd(R_about_gravity.transpose() * R_levelled).angle(), 1e-3 * kDeg);
     ASSERT_LT(std::abs(t_levelled.y()), 0.01 * t_levelled.norm());
 
-    std::vector<NormalizedCorrespondence> level;
-    for (const NormalizedCorrespondence& c : raw) level.push_back(levelled(c, L_first, L_second));
-    const PlanarRansacResult result = estimatePlanarMotionRansac(level);
+    ViewOffsetConfig offset;
+    offset.R_level_view = L_first;
+    offset.R_level_current = L_second;
+    const PlanarRansacResult result = estimateOffsetFromView(first, second, K, offset);
     ASSERT_TRUE(result.found) << a << "-" << b;
     ASSERT_TRUE(result.motion.translation_observable) << a << "-" << b;
     theta_errors.push_back(std::abs(result.motion.theta_rad - thetaAboutY(R_levelled)));
@@ -114,7 +110,8 @@ TEST(SevenScenesPlanarTest, LevelledPairsGiveTheRecordedPlanarMotion) {
 
     // The general five-point essential matrix (OpenCV) on the same levelled points.
     std::vector<cv::Point2d> p1, p2;
-    for (const NormalizedCorrespondence& c : level) {
+    for (const NormalizedCorrespondence& raw_c : raw) {
+      const NormalizedCorrespondence c = levelled(raw_c, L_first, L_second);
       p1.emplace_back(c.first.x(), c.first.y());
       p2.emplace_back(c.second.x(), c.second.y());
     }
