@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
     std::printf(
         "| min fraction | locations | views per location (median) | occlusion | naive: "
         "all | HMM: all | naive: occluded | HMM: occluded | naive: all, pose judge | "
-        "HMM: all, pose judge |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        "HMM: all, pose judge |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const double fraction : fractions) {
       LocationPartitionConfig partition;
       partition.min_matched_fraction = fraction;
@@ -254,6 +254,9 @@ int main(int argc, char** argv) {
                 sameLocation({cross[a][b], int(views[a].size())}, partition))
               graph.link(la, lb);
           }
+      int neighbour_pairs = 0;
+      for (int l = 0; l < location_count; ++l) neighbour_pairs += int(graph.neighbours(l).size());
+      neighbour_pairs /= 2;
       std::vector<int> sizes(std::size_t(location_count), 0);
       for (const int l : location_of_view) ++sizes[std::size_t(l)];
       std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
@@ -285,8 +288,8 @@ int main(int argc, char** argv) {
           std::snprintf(text, sizeof(text), "%.1f%%", a.percent());
           return std::string(text);
         };
-        std::printf("| %.2f | %d | %d | %s | %s | %s | %s | %s | %s | %s |\n", fraction,
-                    location_count, sizes[sizes.size() / 2], name(occlusions[o]),
+        std::printf("| %.2f | %d | %d | %d | %s | %s | %s | %s | %s | %s | %s |\n", fraction,
+                    location_count, neighbour_pairs, sizes[sizes.size() / 2], name(occlusions[o]),
                     cell(naive_all).c_str(), cell(hmm_all).c_str(), cell(naive_occluded).c_str(),
                     cell(hmm_occluded).c_str(), cell(naive_pose).c_str(), cell(hmm_pose).c_str());
       }
