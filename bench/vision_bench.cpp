@@ -237,7 +237,8 @@ int main(int argc, char** argv) {
     }
 
     std::printf(
-        "| min fraction | locations | views per location (median) | occlusion | naive: "
+        "| min fraction | locations | neighbour pairs | views per location (median) | occlusion | "
+        "naive: "
         "all | HMM: all | naive: occluded | HMM: occluded | naive: all, pose judge | "
         "HMM: all, pose judge |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const double fraction : fractions) {
