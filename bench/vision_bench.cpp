@@ -238,8 +238,7 @@ int main(int argc, char** argv) {
 
     std::printf(
         "| min fraction | locations | neighbour pairs | views per location (median) | occlusion | "
-        "naive: "
-        "all | HMM: all | naive: occluded | HMM: occluded | naive: all, pose judge | "
+        "naive: all | HMM: all | naive: occluded | HMM: occluded | naive: all, pose judge | "
         "HMM: all, pose judge |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const double fraction : fractions) {
       LocationPartitionConfig partition;
