@@ -98,5 +98,5 @@ hobos_warnings(deploy_bench)
 # vision_bench: Markov localization (HMM, Eqs. 1-4) against the naive best-view match on the
 # 7-Scenes redkitchen sequence, with simulated occlusions by people.
 add_executable(vision_bench vision_bench.cpp)
-target_link_libraries(vision_bench PRIVATE hobos::vision hobos::io CLI11::CLI11)
+target_link_libraries(vision_bench PRIVATE hobos::vision hobos::io hobos::sim CLI11::CLI11)
 hobos_warnings(vision_bench)

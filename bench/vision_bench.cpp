@@ -18,6 +18,11 @@
 //    keypoints are lost). "replaced": the band shows the same columns of the map view farthest from
 //    the query (features that belong elsewhere, as when distant views look alike). "full": the
 //    whole frame is grey.
+//  - --source sim: the same on the simulator's colour camera in the HOBOS U map (Fig. 9): a
+//    mapping run along the U's centre line (a view every sim-step metres, turning in place at
+//    the corners), then a query run beside it (sim-offset metres to the right, half a step
+//    later, other pixel noise). There, "people" are rendered: a 0.6 m x 0.3 m x 1.8 m box with
+//    its own texture 1.3 m ahead of the camera, walking from left to right during an episode.
 // Prints one markdown table row per (min-fraction, occlusion): locations, accuracy of the naive
 // match and of the HMM over all queries and over occluded queries, by both judges.
 
@@ -27,13 +32,20 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "hobos/core/error.h"
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_reader.h"
+#include "hobos/sim/analytic_scene.h"
+#include "hobos/sim/color_camera.h"
+#include "hobos/sim/mesh_shapes.h"
+#include "hobos/sim/ray_caster.h"
+#include "hobos/sim/world_generators.h"
 #include "hobos/vision/feature_matching.h"
+#include "hobos/vision/grey_image.h"
 #include "hobos/vision/image_file.h"
 #include "hobos/vision/location_graph.h"
 #include "hobos/vision/location_partition.h"
@@ -69,11 +81,13 @@ std::vector<Frame> readFrames(const std::filesystem::path& dir, int first, int l
   return frames;
 }
 
-enum class Occlusion { kNone, kBlank, kReplaced, kFull };
+enum class Occlusion { kNone, kPeople, kBlank, kReplaced, kFull };
 const char* name(Occlusion o) {
   switch (o) {
     case Occlusion::kNone:
       return "none";
+    case Occlusion::kPeople:
+      return "person (rendered)";
     case Occlusion::kBlank:
       return "blank band";
     case Occlusion::kReplaced:
@@ -107,6 +121,98 @@ GreyImage occluded(const GreyImage& image, Occlusion kind, double band_fraction,
   return out;
 }
 
+// The frames to map and to localize, and (simulator only) a renderer of query q with a person
+// who has crossed `progress` (0 to 1) of the view.
+struct Source {
+  std::vector<Frame> map, queries;
+  std::function<GreyImage(std::size_t query, double progress)> render_person;
+};
+
+// The simulated U map: camera poses along a polyline, views every step_m, turning in place at
+// corners in steps of at most 30 degrees.
+struct PathPose {
+  Eigen::Vector2d position;
+  double yaw_rad;
+};
+
+std::vector<PathPose> pathPoses(const std::vector<Eigen::Vector2d>& waypoints, double step_m,
+                                double phase_m, double right_offset_m) {
+  std::vector<PathPose> poses;
+  double start_m = phase_m;  // distance into the current segment of its first pose
+  Eigen::Vector2d previous_right = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const Eigen::Vector2d a = waypoints[i], b = waypoints[i + 1];
+    const Eigen::Vector2d direction = (b - a).normalized();
+    const Eigen::Vector2d right(direction.y(), -direction.x());
+    const double yaw = std::atan2(direction.y(), direction.x());
+    if (!poses.empty()) {  // turn in place at the corner of the offset path (right angles)
+      const double previous_yaw = poses.back().yaw_rad;
+      const double turn = std::remainder(yaw - previous_yaw, 2.0 * M_PI);
+      const int steps = int(std::ceil(std::abs(turn) / (M_PI / 6.0)));
+      const Eigen::Vector2d corner = a + right_offset_m * (right + previous_right);
+      for (int k = 1; k < steps; ++k) poses.push_back({corner, previous_yaw + turn * k / steps});
+    }
+    const double length = (b - a).norm();
+    double d = start_m;
+    for (; d <= length; d += step_m)
+      poses.push_back({a + d * direction + right_offset_m * right, yaw});
+    start_m = d - length;
+    previous_right = right;
+  }
+  return poses;
+}
+
+Source simulatedSource(double step_m, double offset_m, std::uint64_t seed) {
+  const sim::World world = sim::generateWorld("hobos_u", seed);
+  const sim::WorldMesh mesh = sim::meshWithObjects(world);
+  // The U's centre line: down the west arm, along the base, up the east arm (HOBOS Fig. 9,
+  // 20 m x 20 m, arms 7 m wide).
+  const std::vector<Eigen::Vector2d> waypoints{{3.5, 18.5}, {3.5, 3.5}, {16.5, 3.5}, {16.5, 18.5}};
+  constexpr double kCameraHeight_m = 1.2;
+  sim::ColorCameraConfig config;
+  config.pixel_noise_sigma = 2.0;
+  auto camera = std::make_shared<sim::ColorCamera>(config);
+  auto caster = std::make_shared<sim::RayCaster>(mesh);
+  auto pose = [&](const PathPose& p) {
+    const Vec3d eye(p.position.x(), p.position.y(), kCameraHeight_m);
+    return sim::lookAt(eye, eye + Vec3d(std::cos(p.yaw_rad), std::sin(p.yaw_rad), 0.0));
+  };
+  auto grey = [](const sim::ColorImage& rgb) {
+    return greyFromRgb(rgb.width_px, rgb.height_px, rgb.rgb);
+  };
+  Source source;
+  int number = 0;
+  for (const PathPose& p : pathPoses(waypoints, step_m, 0.0, 0.0)) {
+    const Transform T = pose(p);
+    source.map.push_back({number, grey(camera->render(*caster, T, std::uint64_t(number))), T});
+    ++number;
+  }
+  for (const PathPose& p : pathPoses(waypoints, step_m, 0.5 * step_m, offset_m)) {
+    const Transform T = pose(p);
+    source.queries.push_back(
+        {number, grey(camera->render(*caster, T, 1000003 + std::uint64_t(number))), T});
+    ++number;
+  }
+  source.render_person = [mesh, camera, queries = source.queries](std::size_t q, double progress) {
+    // A person 1.3 m ahead, walking from 1 m left to 1 m right of the optical axis.
+    const Transform& T_world_camera = queries[q].T_world_camera;
+    const double lateral_m = -1.0 + 2.0 * progress;
+    const Vec3d feet_camera(lateral_m, 0.0, 1.3);
+    Vec3d centre = T_world_camera * feet_camera;
+    centre.z() = 0.0;
+    sim::WorldMesh with_person = mesh;
+    with_person.append(sim::transformed(
+        sim::boxMesh(Vec3d(-0.15, -0.3, 0.0), Vec3d(0.15, 0.3, 1.8), "person"),
+        Eigen::Translation3d(centre) * Eigen::AngleAxisd(std::atan2(T_world_camera.linear()(1, 2),
+                                                                    T_world_camera.linear()(0, 2)),
+                                                         Vec3d::UnitZ())));
+    const sim::ColorImage rgb =
+        camera->render(sim::RayCaster(with_person), T_world_camera, 2000003 + std::uint64_t(q));
+    return greyFromRgb(rgb.width_px, rgb.height_px, rgb.rgb);
+  };
+  return source;
+}
+
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -128,13 +234,22 @@ struct Accuracy {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"vision_bench: Markov localization against the naive best-view match (7-Scenes)"};
+  CLI::App app{
+      "vision_bench: Markov localization against the naive best-view match (7-Scenes or sim)"};
   std::string dataset = "../shared/data/7scenes-redkitchen";
   int map_first = 0, map_last = 299, map_stride = 2, query_first = 630, query_last = 998;
   int max_features = 400, occlusion_every = 20, occlusion_length = 6;
   double occlusion_width = 0.5, likelihood_floor = 0.0;
   bool link_overlaps = false;
+  std::string source_name = "7scenes";
+  double sim_step_m = 0.5, sim_offset_m = 0.3;
+  std::uint64_t sim_seed = 1;
   std::vector<double> fractions{0.04, 0.10, 0.15, 0.20, 0.25, 0.30};
+  app.add_option("--source", source_name, "7scenes (real) or sim (the HOBOS U map)")
+      ->check(CLI::IsMember({"7scenes", "sim"}));
+  app.add_option("--sim-step", sim_step_m, "sim: metres between views");
+  app.add_option("--sim-offset", sim_offset_m, "sim: the query run's offset to the right (m)");
+  app.add_option("--sim-seed", sim_seed, "sim: world seed");
   app.add_option("--dataset", dataset, "7-Scenes folder (camera-intrinsics.txt, frames/)");
   app.add_option("--map-first", map_first);
   app.add_option("--map-last", map_last);
@@ -152,8 +267,15 @@ int main(int argc, char** argv) {
 
   try {
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<Frame> map_frames = readFrames(dataset, map_first, map_last, map_stride);
-    const std::vector<Frame> queries = readFrames(dataset, query_first, query_last, 1);
+    Source source;
+    if (source_name == "sim") {
+      source = simulatedSource(sim_step_m, sim_offset_m, sim_seed);
+    } else {
+      source.map = readFrames(dataset, map_first, map_last, map_stride);
+      source.queries = readFrames(dataset, query_first, query_last, 1);
+    }
+    const std::vector<Frame>& map_frames = source.map;
+    const std::vector<Frame>& queries = source.queries;
     if (map_frames.size() < 2 || queries.empty()) {
       std::fprintf(stderr, "vision_bench: no frames in %s\n", dataset.c_str());
       return 1;
@@ -195,8 +317,9 @@ int main(int argc, char** argv) {
     }
 
     // Per occlusion: the query features and their matches against every view.
-    const std::vector<Occlusion> occlusions{Occlusion::kNone, Occlusion::kBlank,
-                                            Occlusion::kReplaced, Occlusion::kFull};
+    std::vector<Occlusion> occlusions{Occlusion::kNone, Occlusion::kBlank, Occlusion::kReplaced,
+                                      Occlusion::kFull};
+    if (source.render_person) occlusions.insert(occlusions.begin() + 1, Occlusion::kPeople);
     std::vector<bool> is_occluded(queries.size());
     std::vector<int> episode_step(queries.size());
     for (std::size_t q = 0; q < queries.size(); ++q) {
@@ -223,10 +346,14 @@ int main(int argc, char** argv) {
                   .norm();
           if (d > farthest_m) farthest_m = d, farthest = v;
         }
+        const double progress =
+            occlusion_length > 1 ? double(episode_step[q]) / double(occlusion_length - 1) : 0.5;
         const GreyImage image =
             o == 0 ? queries[q].image
-                   : occluded(queries[q].image, occlusions[o], occlusion_width, episode_step[q],
-                              occlusion_length, &map_frames[farthest].image);
+            : occlusions[o] == Occlusion::kPeople
+                ? source.render_person(q, progress)
+                : occluded(queries[q].image, occlusions[o], occlusion_width, episode_step[q],
+                           occlusion_length, &map_frames[farthest].image);
         const ImageFeatures features = extractSiftFeatures(image, sift);
         std::vector<int> counts(views.size());
         for (std::size_t v = 0; v < views.size(); ++v)
