@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hobos/core/error.h"
+#include "hobos/vision/camera_levelling.h"
 #include "hobos/vision/planar_essential.h"
 #include "hobos/vision/view_offset.h"
 
@@ -210,6 +211,40 @@ TEST(PlanarEssentialTest, RansacRejectsWrongMatches) {
   EXPECT_GT(std::abs(plain.theta_rad - truth.theta_rad) +
                 angleBetween(plain.t_second_first_unit, truth.t()),
             2.0 * kDeg);
+}
+
+// A camera pitched 25 degrees down on a robot that drives on a floor: its motion is planar in the
+// robot's frame but not in the camera's. Levelled with the known gravity direction, the planar
+// essential matrix recovers it; unlevelled, it does not.
+TEST(CameraLevellingTest, APitchedCameraIsLevelledBeforeThePlanarModel) {
+  std::mt19937_64 rng(23);
+  const PlanarTruth truth{15.0 * kDeg, 35.0 * kDeg, 0.5};  // in the level frame
+  // R_level_camera for a camera pitched down by 25 degrees: its y axis tilts towards +z.
+  const Mat3d R_level_camera(Eigen::AngleAxisd(25.0 * kDeg, Vec3d::UnitX()));
+  const Vec3d gravity_camera = R_level_camera.transpose() * Vec3d::UnitY();
+  EXPECT_TRUE(levellingRotation(gravity_camera).isApprox(R_level_camera, 1e-12));
+  EXPECT_TRUE(levellingRotation(3.0 * Vec3d::UnitY()).isApprox(Mat3d::Identity(), 1e-12));
+  // Points seen by the level frames, then expressed in the pitched cameras.
+  const auto level = syntheticCorrespondences(truth, 60, 0.0, rng);
+  std::vector<NormalizedCorrespondence> pitched;
+  const Mat3d R_camera_level = R_level_camera.transpose();
+  for (const NormalizedCorrespondence& c : level) {
+    auto tilt = [&](const Eigen::Vector2d& x) {
+      const Vec3d b = R_camera_level * Vec3d(x.x(), x.y(), 1.0);
+      return Eigen::Vector2d(b.head<2>() / b.z());
+    };
+    pitched.push_back({tilt(c.first), tilt(c.second)});
+  }
+  const PlanarMotion unlevelled = estimatePlanarMotion(pitched);
+  EXPECT_GT(std::abs(unlevelled.theta_rad - truth.theta_rad) +
+                angleBetween(unlevelled.t_second_first_unit, truth.t()),
+            3.0 * kDeg);
+  std::vector<NormalizedCorrespondence> relevelled;
+  for (const NormalizedCorrespondence& c : pitched)
+    relevelled.push_back(levelled(c, R_level_camera, R_level_camera));
+  const PlanarMotion motion = estimatePlanarMotion(relevelled);
+  EXPECT_NEAR(motion.theta_rad, truth.theta_rad, 1e-6);
+  EXPECT_LT(angleBetween(motion.t_second_first_unit, truth.t()), 1e-6);
 }
 
 // The offset from a view end to end: keypoints of random 3-D points, each with its own random
