@@ -20,11 +20,12 @@
 //    whole frame is grey.
 //  - --source sim: the same on the simulator's colour camera in the HOBOS U map (Fig. 9): a
 //    mapping run along the U's centre line (a view every sim-step metres, turning in place at
-//    the corners), then a query run beside it (sim-offset metres to the right, half a step
-//    later, other pixel noise). There, "people" are rendered: a 0.6 m x 0.3 m x 1.8 m box with
+//    the corners), then a query run beside it (sim-offset metres to the right, sim-phase of a
+//    step later, other pixel noise). There, "people" are rendered: a 0.6 m x 0.3 m x 1.8 m box with
 //    its own texture 1.3 m ahead of the camera, walking from left to right during an episode.
 // Prints one markdown table row per (min-fraction, occlusion): locations, accuracy of the naive
-// match and of the HMM over all queries and over occluded queries, by both judges.
+// match and of the HMM over all queries and over occluded queries, by both judges, and the
+// HMM's mean lag: truth minus estimate in location indices (mapping order; > 0: behind).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -162,7 +163,7 @@ std::vector<PathPose> pathPoses(const std::vector<Eigen::Vector2d>& waypoints, d
   return poses;
 }
 
-Source simulatedSource(double step_m, double offset_m, std::uint64_t seed) {
+Source simulatedSource(double step_m, double offset_m, double phase, std::uint64_t seed) {
   const sim::World world = sim::generateWorld("hobos_u", seed);
   const sim::WorldMesh mesh = sim::meshWithObjects(world);
   // The U's centre line: down the west arm, along the base, up the east arm (HOBOS Fig. 9,
@@ -187,7 +188,7 @@ Source simulatedSource(double step_m, double offset_m, std::uint64_t seed) {
     source.map.push_back({number, grey(camera->render(*caster, T, std::uint64_t(number))), T});
     ++number;
   }
-  for (const PathPose& p : pathPoses(waypoints, step_m, 0.5 * step_m, offset_m)) {
+  for (const PathPose& p : pathPoses(waypoints, step_m, phase * step_m, offset_m)) {
     const Transform T = pose(p);
     source.queries.push_back(
         {number, grey(camera->render(*caster, T, 1000003 + std::uint64_t(number))), T});
@@ -242,13 +243,16 @@ int main(int argc, char** argv) {
   double occlusion_width = 0.5, likelihood_floor = 0.0;
   bool link_overlaps = false;
   std::string source_name = "7scenes";
-  double sim_step_m = 0.5, sim_offset_m = 0.3;
+  double sim_step_m = 0.5, sim_offset_m = 0.3, sim_phase = 0.25;
   std::uint64_t sim_seed = 1;
   std::vector<double> fractions{0.04, 0.10, 0.15, 0.20, 0.25, 0.30};
   app.add_option("--source", source_name, "7scenes (real) or sim (the HOBOS U map)")
       ->check(CLI::IsMember({"7scenes", "sim"}));
   app.add_option("--sim-step", sim_step_m, "sim: metres between views");
   app.add_option("--sim-offset", sim_offset_m, "sim: the query run's offset to the right (m)");
+  app.add_option("--sim-phase", sim_phase,
+                 "sim: the query run's start along the path, fraction of a step (0.5 puts each "
+                 "query halfway between two views, where the position judge is a tie)");
   app.add_option("--sim-seed", sim_seed, "sim: world seed");
   app.add_option("--dataset", dataset, "7-Scenes folder (camera-intrinsics.txt, frames/)");
   app.add_option("--map-first", map_first);
@@ -269,7 +273,7 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     Source source;
     if (source_name == "sim") {
-      source = simulatedSource(sim_step_m, sim_offset_m, sim_seed);
+      source = simulatedSource(sim_step_m, sim_offset_m, sim_phase, sim_seed);
     } else {
       source.map = readFrames(dataset, map_first, map_last, map_stride);
       source.queries = readFrames(dataset, query_first, query_last, 1);
@@ -366,7 +370,8 @@ int main(int argc, char** argv) {
     std::printf(
         "| min fraction | locations | neighbour pairs | views per location (median) | occlusion | "
         "naive: all | HMM: all | naive: occluded | HMM: occluded | naive: all, pose judge | "
-        "HMM: all, pose judge |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "HMM: all, pose judge | HMM lag (locations) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const double fraction : fractions) {
       LocationPartitionConfig partition;
       partition.min_matched_fraction = fraction;
@@ -393,6 +398,7 @@ int main(int argc, char** argv) {
         hmm_config.likelihood_floor = likelihood_floor;
         MarkovLocalizer hmm(graph.transitionMatrix(), hmm_config);
         Accuracy naive_all, hmm_all, naive_occluded, hmm_occluded, naive_pose, hmm_pose;
+        double hmm_lag_sum = 0.0;  // truth - estimate, in location indices (mapping order)
         for (std::size_t q = 0; q < queries.size(); ++q) {
           const ViewMapCorrespondences c =
               correspondencesFromViewMatches(view_matches[o][q], location_of_view, location_count);
@@ -404,6 +410,7 @@ int main(int argc, char** argv) {
           hmm_all.add(markov == truth);
           naive_pose.add(naive == truth_pose);
           hmm_pose.add(markov == truth_pose);
+          hmm_lag_sum += double(truth - markov);
           if (o > 0 && is_occluded[q]) {
             naive_occluded.add(naive == truth);
             hmm_occluded.add(markov == truth);
@@ -415,10 +422,12 @@ int main(int argc, char** argv) {
           std::snprintf(text, sizeof(text), "%.1f%%", a.percent());
           return std::string(text);
         };
-        std::printf("| %.2f | %d | %d | %d | %s | %s | %s | %s | %s | %s | %s |\n", fraction,
-                    location_count, neighbour_pairs, sizes[sizes.size() / 2], name(occlusions[o]),
-                    cell(naive_all).c_str(), cell(hmm_all).c_str(), cell(naive_occluded).c_str(),
-                    cell(hmm_occluded).c_str(), cell(naive_pose).c_str(), cell(hmm_pose).c_str());
+        std::printf("| %.2f | %d | %d | %d | %s | %s | %s | %s | %s | %s | %s | %+.1f |\n",
+                    fraction, location_count, neighbour_pairs, sizes[sizes.size() / 2],
+                    name(occlusions[o]), cell(naive_all).c_str(), cell(hmm_all).c_str(),
+                    cell(naive_occluded).c_str(), cell(hmm_occluded).c_str(),
+                    cell(naive_pose).c_str(), cell(hmm_pose).c_str(),
+                    hmm_lag_sum / double(queries.size()));
       }
     }
     std::vector<double> distances = nearest_distance;
