@@ -183,6 +183,20 @@ TEST(PlanarEssentialTest, NoParallaxIsFlaggedAndStillGivesTheRotation) {
     EXPECT_NEAR(motion.theta_rad, theta, 0.1 * kDeg);
     EXPECT_LT(motion.median_parallax_rad, PlanarMotionConfig{}.min_parallax_rad);
   }
+  // A purely vertical motion is not planar: no planar E fits, which shows in the residual and in
+  // the points left in front, not as NaN.
+  std::vector<NormalizedCorrespondence> vertical;
+  std::uniform_real_distribution<double> lateral(-3.0, 3.0), depth(2.0, 8.0);
+  while (vertical.size() < 30) {
+    const Vec3d X(lateral(rng), lateral(rng) / 3.0, depth(rng));
+    const Vec3d X2 = X + Vec3d(0.0, 0.4, 0.0);
+    vertical.push_back({X.head<2>() / X.z(), X2.head<2>() / X2.z()});
+  }
+  const PlanarMotion up = estimatePlanarMotion(vertical);
+  EXPECT_TRUE(std::isfinite(up.theta_rad));
+  // Measured: 0.060 (35 px at 585 px) and 15 of 30 points in front.
+  EXPECT_GT(up.rms_sampson_distance, 0.01);
+  EXPECT_LT(up.points_in_front, 24);
 }
 
 // RANSAC over 4-point samples against 30% wrong matches; the plain least squares is thrown off.

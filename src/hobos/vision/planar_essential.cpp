@@ -224,6 +224,14 @@ PlanarMotion estimatePlanarMotion(std::span<const NormalizedCorrespondence> poin
   // Eq. (6): e12 = -t_z, e32 = t_x (up to one common scale and sign).
   const double t_x = e32, t_z = -e12;
   const double t_norm_sq = t_x * t_x + t_z * t_z;
+  if (!(t_norm_sq > 1e-12)) {
+    // The least-squares E has no translation part (e.g. the motion was vertical, not planar):
+    // no planar translation explains the data. Flagged like the no-parallax case.
+    motion.translation_observable = false;
+    motion.theta_rad = theta_rotation_only;
+    motion.R_second_first = rotationAboutY(theta_rotation_only);
+    return motion;
+  }
   // Eq. (6): [e21; e23] = [t_z, t_x; -t_x, t_z] [cos; sin] for the same scale, so
   // [cos; sin] = [t_z, -t_x; t_x, t_z] [e21; e23] / (t_x^2 + t_z^2), then made unit (noise).
   const double c = (t_z * e21 - t_x * e23) / t_norm_sq;

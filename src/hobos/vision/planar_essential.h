@@ -67,8 +67,10 @@ struct PlanarMotion {
   int chosen_candidate = -1;
   int points_in_front = 0;  // of the chosen candidate
   int point_count = 0;
-  double median_parallax_rad = 0.0;   // image motion left after removing the rotation
-  double rms_sampson_distance = 0.0;  // normalized image units, over all points
+  double median_parallax_rad = 0.0;  // image motion left after removing the rotation
+  // Normalized image units, over all points. A motion that is not planar shows here (and in
+  // few points in front), far above the image noise.
+  double rms_sampson_distance = 0.0;
 
   // The second camera's centre in the first camera's frame, up to scale (unit; zero if the
   // translation is not observable): -R^T t. Its x (right) and z (forward) are the robot's
