@@ -20,6 +20,7 @@
 #include "hobos/mission/fleet_config.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/mission/robot_process.h"
+#include "hobos/mission/scavenge_outputs.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/mission/sim_outputs.h"
 #include "hobos/mission/sim_server.h"
@@ -466,6 +467,80 @@ int runExplore(const ExploreOptions& o) {
   return 0;
 }
 
+struct ScavengeOptions {
+  std::string world = "office";
+  std::uint64_t world_seed = 1;
+  std::uint64_t seed = 1;
+  int robots = 3;
+  int people = 6;
+  double max_time_s = 900.0;
+  std::string radio = "ideal";
+  fs::path out = "hobos-scavenge";
+};
+
+void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "scavenge",
+      "The HOBOS scavenger hunt: the fleet gets the floor plan and the list of objects, splits "
+      "the plan by the Potts model, covers each region with D* Lite among walking people, "
+      "recognizes the objects by SIFT and reports where they are over HOBOSnet. Writes "
+      "metrics.json, objects.csv, the floor plan, regions.png and trajectories.");
+  cmd->add_option(
+         "--world", o.world,
+         "A world generator (office, carpark, storage, ...) or a world file (.yaml) with objects")
+      ->capture_default_str();
+  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of the deployment, the people and all noise")
+      ->capture_default_str();
+  cmd->add_option("--robots", o.robots, "Number of robots")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--people", o.people, "People walking through the building")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--max-time", o.max_time_s, "Time limit in simulated seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--radio", o.radio, "How HOBOSnet's frames travel: ideal or range")
+      ->check(CLI::IsMember({"ideal", "range"}))
+      ->capture_default_str();
+  cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+}
+
+int runScavenge(const ScavengeOptions& o) {
+  const sim::World world = loadWorld(o.world, o.world_seed);
+  mission::ScavengeMissionConfig config;
+  config.robots = o.robots;
+  config.seed = o.seed;
+  config.people = o.people;
+  config.max_time_s = o.max_time_s;
+  config.network.radio =
+      o.radio == "range" ? mission::RadioMode::kRange : mission::RadioMode::kIdeal;
+  std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio\n",
+              world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str());
+  ProgressBar bar("objects found");
+  bar(0, world.objects.size());
+  const mission::ScavengeMissionResult result = mission::runScavengeMission(
+      world, config,
+      [&](double, int found, int total) { bar(std::size_t(found), std::size_t(total)); });
+  mission::writeScavengeOutputs(o.out, result, config);
+  for (const mission::ObjectReport& obj : result.objects)
+    if (obj.found)
+      std::printf("%s: found by %s at %.1f s, %.2f m off\n", obj.name.c_str(),
+                  result.robots[std::size_t(obj.robot)].name.c_str(), obj.time_s, obj.error_m);
+    else
+      std::printf("%s: not found\n", obj.name.c_str());
+  for (const mission::ScavengerRun& run : result.robots)
+    std::printf("%s: region of %.0f m2, %zu/%zu stops, %.1f m driven, %zu repairs%s\n",
+                run.name.c_str(), run.region_squares * config.plan_square_m * config.plan_square_m,
+                run.stops_reached, run.tour_world.size(), run.distance_m, run.replans,
+                run.done_reason.empty() ? "" : (", " + run.done_reason).c_str());
+  std::printf("%s after %.1f s; %.1f s wall time; wrote %s/metrics.json\n",
+              result.end_reason.c_str(), result.sim_time_s, result.wall_time_s, o.out.c_str());
+  return 0;
+}
+
 struct FleetOptions {
   fs::path config;
   fs::path out = "hobos-fleet";
@@ -756,6 +831,8 @@ int main(int argc, char** argv) {
   addExploreCommand(app, explore_options);
   FleetOptions fleet_options;
   addFleetCommands(app, fleet_options);
+  ScavengeOptions scavenge_options;
+  addScavengeCommand(app, scavenge_options);
   BenchExploreOptions bench_explore_options;
   BenchAlignOptions bench_align_options;
   addBenchCommand(app, bench_explore_options, bench_align_options);
@@ -766,6 +843,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("explore")) return runExplore(explore_options);
     if (app.got_subcommand("sim-server")) return runSimServer(fleet_options);
     if (app.got_subcommand("robot")) return runRobot(fleet_options);
+    if (app.got_subcommand("scavenge")) return runScavenge(scavenge_options);
     if (app.got_subcommand("bench")) {
       if (app.get_subcommand("bench")->got_subcommand("align"))
         return runBenchAlign(bench_align_options);

@@ -40,8 +40,8 @@ add_library(hobos::net_transport ALIAS hobos_net_transport)
 target_link_libraries(hobos_net_transport PUBLIC hobos::net Boost::headers Threads::Threads)
 hobos_warnings(hobos_net_transport)
 # The agent carries its messages over HOBOSnet (agent/fleet_link.h).
-hobos_add_layer(agent DEPS hobos::explore hobos::align hobos::net)
+hobos_add_layer(agent DEPS hobos::explore hobos::align hobos::net hobos::vision)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)
-hobos_add_layer(mission DEPS hobos::io hobos::sim hobos::agent hobos::net_transport PRIVATE yaml-cpp)
+hobos_add_layer(mission DEPS hobos::io hobos::sim hobos::agent hobos::deploy hobos::net_transport PRIVATE yaml-cpp)

@@ -1,0 +1,117 @@
+#pragma once
+// The HOBOS scavenger hunt (HOBOS paper): a fleet of camera robots is given a building's floor
+// plan and a list of objects, and is to find the objects and report where they are.
+//  - Deployment ("Optimal Deployment"): the plan is split into one region per robot by the
+//    Potts model (deploy/deployment.h); each robot takes the region nearest its start (the
+//    assignment of least total distance) and covers it by a boustrophedon tour of stops.
+//  - Navigation ("Path Planning and Navigation"): D* Lite on the floor plan, infrared sensors
+//    for what the plan does not show; people walk through the building.
+//  - Object recognition ("Object Recognition"): each object wears labels of its own (a dense
+//    procedural texture on its sides and top); a database of views of each object, SIFT keys
+//    matched in the robots' camera images, "present" above 10% of a view's keys; the robot
+//    estimates the object's position from its pose, the bearing and the keys' scale.
+//  - Communication: found objects spread over HOBOSnet (its general info and objects found).
+// The mission ends when every object is found, every robot is done, or time is up.
+// Localization is by odometry (drifting as configured); vision Markov localization is a
+// separate layer (vision/markov_localizer.h) not yet wired in here.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hobos/agent/scavenger_agent.h"
+#include "hobos/deploy/deployment.h"
+#include "hobos/deploy/partition_metrics.h"
+#include "hobos/mission/sim_fleet_network.h"
+#include "hobos/mission/sim_mission.h"
+#include "hobos/net/net_stats.h"
+#include "hobos/sim/color_camera.h"
+#include "hobos/sim/diff_drive.h"
+#include "hobos/sim/odometry.h"
+#include "hobos/sim/world.h"
+
+namespace hobos::mission {
+
+struct ScavengeMissionConfig {
+  int robots = 3;
+  std::uint64_t seed = 1;  // deployment, people, sensor noise, odometry drift
+  double max_time_s = 900.0;
+  double control_hz = 20.0;  // odometry, infrared and commands
+  double image_hz = 2.0;     // camera images searched for objects
+  // The floor plan the robots receive: the world's surface between these heights above the
+  // floor, on squares of plan_square_m for deployment and nav_cell_m for D* Lite.
+  double plan_square_m = 0.5;
+  double nav_cell_m = 0.1;
+  double slice_min_m = 0.05, slice_max_m = 1.2;
+  int tour_stride = 4;  // deployment squares between two stops of a tour (2 m)
+  int people = 6;       // walking between random points of the free floor
+  double people_speed_mps = 0.8;
+  double people_update_hz = 5.0;  // how often the people's positions reach the sensors
+  sim::ColorCameraConfig camera;  // 320 x 240 by default here
+  double camera_height_m = 0.45;
+  double camera_pitch_down_rad = 15.0 * M_PI / 180.0;  // the objects stand on the floor
+  // The object database: views of each object from around it at this distance.
+  int catalog_views = 8;
+  double catalog_view_distance_m = 1.2;
+  sim::DiffDriveConfig robot;
+  sim::OdometryConfig odometry;
+  agent::ScavengerAgentConfig agent;
+  deploy::DeploymentConfig deployment;
+  SimFleetNetworkConfig network;  // radio, link model, protocol (robots and seed set here)
+  double state_period_s = 5.0;    // general info to the fleet (HOBOS paper, "State Update")
+
+  ScavengeMissionConfig();
+  [[nodiscard]] bool isValid(std::string* error = nullptr) const;
+};
+
+// The first report of an object by some robot.
+struct ObjectReport {
+  std::string name;
+  bool found = false;
+  int robot = -1;
+  double time_s = -1.0;
+  Vec3d estimated_world = Vec3d::Zero(), true_world = Vec3d::Zero();
+  double error_m = 0.0;  // horizontal distance between them
+};
+
+struct ScavengerRun {
+  std::string name;
+  sim::Pose2d start;
+  int region = -1, region_squares = 0;
+  std::vector<Eigen::Vector2d> tour_world;
+  std::size_t stops_reached = 0, stops_skipped = 0, replans = 0, cells_sensed = 0;
+  std::size_t images = 0;
+  double image_time_s = 0.0;  // wall time of SIFT and recognition, all images
+  double distance_m = 0.0;
+  bool collided = false;
+  std::string done_reason;
+  std::vector<agent::ObjectSighting> sightings;  // what this robot recognized itself
+  std::size_t objects_known = 0;                 // by itself and from the fleet, at the end
+  std::vector<StampedPose> true_trajectory, estimated_trajectory;
+  TrajectoryError localization;  // odometry against the truth
+  net::NetStats network;
+};
+
+struct ScavengeMissionResult {
+  std::string world;
+  std::vector<ScavengerRun> robots;
+  std::vector<ObjectReport> objects;  // in the world's order
+  double all_found_s = -1.0;
+  std::string end_reason;
+  double sim_time_s = 0.0, wall_time_s = 0.0;
+  deploy::FloorPlan floor_plan;  // the deployment squares
+  deploy::Partition regions;     // after the Potts model
+  deploy::PartitionMetrics deployment;
+  double plan_origin_x_m = 0.0, plan_origin_y_m = 0.0;
+  int people = 0;
+};
+
+using ScavengeProgress = std::function<void(double sim_time_s, int objects_found, int objects)>;
+
+// Throws InputError when the world or config does not allow the mission (no objects, too few
+// robot starts, a start in collision, an invalid config).
+[[nodiscard]] ScavengeMissionResult runScavengeMission(const sim::World& world,
+                                                       const ScavengeMissionConfig& config,
+                                                       const ScavengeProgress& progress = {});
+
+}  // namespace hobos::mission

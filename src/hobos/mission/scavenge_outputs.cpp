@@ -1,0 +1,149 @@
+#include "hobos/mission/scavenge_outputs.h"
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "hobos/io/atomic_file.h"
+#include "hobos/io/image_file.h"
+#include "hobos/io/map_server_file.h"
+#include "hobos/io/trajectory_file.h"
+
+namespace hobos::mission {
+
+namespace {
+
+// The deployment as an image: a colour per region, blocked squares black, stops darker; the
+// top row is the plan's highest y (as map_server images).
+sim::ColorImage regionsImage(const ScavengeMissionResult& result, double square_m) {
+  static const std::array<std::array<std::uint8_t, 3>, 8> kColours = {{{230, 97, 1},
+                                                                       {94, 60, 153},
+                                                                       {27, 158, 119},
+                                                                       {217, 95, 2},
+                                                                       {117, 112, 179},
+                                                                       {231, 41, 138},
+                                                                       {102, 166, 30},
+                                                                       {230, 171, 2}}};
+  const deploy::FloorPlan& plan = result.floor_plan;
+  sim::ColorImage image(plan.width(), plan.height());
+  for (int s = 0; s < plan.size(); ++s) {
+    const int label = result.regions.label[std::size_t(s)];
+    std::uint8_t* p = image.at(plan.xOf(s), plan.height() - 1 - plan.yOf(s));
+    if (label < 0) {
+      const std::uint8_t grey = plan.isFree(s) ? 200 : 0;
+      p[0] = p[1] = p[2] = grey;
+    } else {
+      for (int c = 0; c < 3; ++c)
+        p[c] = kColours[std::size_t(label) % kColours.size()][std::size_t(c)];
+    }
+  }
+  for (const ScavengerRun& run : result.robots)
+    for (const Eigen::Vector2d& stop : run.tour_world) {
+      const int x = int(std::floor((stop.x() - result.plan_origin_x_m) / square_m));
+      const int y = int(std::floor((stop.y() - result.plan_origin_y_m) / square_m));
+      if (!plan.inBounds(x, y)) continue;
+      std::uint8_t* p = image.at(x, plan.height() - 1 - y);
+      for (int c = 0; c < 3; ++c) p[c] = std::uint8_t(p[c] / 3);
+    }
+  return image;
+}
+
+nlohmann::json vec(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissionResult& result,
+                          const ScavengeMissionConfig& config) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  nlohmann::json objects = nlohmann::json::array();
+  std::ostringstream csv;
+  csv << "object,found,time_s,robot,estimated_x,estimated_y,true_x,true_y,error_m\n";
+  for (const ObjectReport& o : result.objects) {
+    const std::string robot = o.robot >= 0 ? result.robots[std::size_t(o.robot)].name : "";
+    objects.push_back(
+        {{"name", o.name},
+         {"found", o.found},
+         {"time_s", o.found ? nlohmann::json(o.time_s) : nlohmann::json(nullptr)},
+         {"robot", o.found ? nlohmann::json(robot) : nlohmann::json(nullptr)},
+         {"estimated_world", o.found ? vec(o.estimated_world) : nlohmann::json(nullptr)},
+         {"true_world", vec(o.true_world)},
+         {"error_m", o.found ? nlohmann::json(o.error_m) : nlohmann::json(nullptr)}});
+    csv << o.name << "," << o.found << "," << (o.found ? o.time_s : 0.0) << "," << robot << ","
+        << o.estimated_world.x() << "," << o.estimated_world.y() << "," << o.true_world.x() << ","
+        << o.true_world.y() << "," << (o.found ? o.error_m : 0.0) << "\n";
+  }
+  const std::string csv_text = csv.str();
+  io::writeFileAtomically(dir / "objects.csv", [&](std::ostream& out) { out << csv_text; });
+  nlohmann::json robots = nlohmann::json::array();
+  for (const ScavengerRun& run : result.robots) {
+    const fs::path robot_dir = dir / run.name;
+    fs::create_directories(robot_dir);
+    io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
+    io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
+                           timedPoses(run.estimated_trajectory));
+    robots.push_back(
+        {{"name", run.name},
+         {"start", {run.start.x_m, run.start.y_m, run.start.yaw_rad}},
+         {"region", run.region},
+         {"region_m2", run.region_squares * config.plan_square_m * config.plan_square_m},
+         {"stops", run.tour_world.size()},
+         {"stops_reached", run.stops_reached},
+         {"stops_skipped", run.stops_skipped},
+         {"distance_m", run.distance_m},
+         {"replans", run.replans},
+         {"cells_sensed", run.cells_sensed},
+         {"collided", run.collided},
+         {"stopped_because", run.done_reason},
+         {"objects_recognized", run.sightings.size()},
+         {"objects_known_at_end", run.objects_known},
+         {"images", run.images},
+         {"image_time_mean_s", run.images ? run.image_time_s / double(run.images) : 0.0},
+         {"localization", "odometry"},
+         {"localization_rmse_m", run.localization.rmse_m},
+         {"localization_final_m", run.localization.final_error_m},
+         {"hobosnet",
+          {{"frames_sent", run.network.frames_sent},
+           {"bytes_sent", run.network.bytes_sent},
+           {"state_updates_originated", run.network.messages_originated},
+           {"state_updates_delivered", run.network.messages_delivered}}}});
+  }
+  std::size_t found = 0;
+  for (const ObjectReport& o : result.objects) found += o.found;
+  const deploy::PartitionMetrics& m = result.deployment;
+  const nlohmann::json metrics = {
+      {"world", result.world},
+      {"robots", robots},
+      {"objects", objects},
+      {"objects_found", found},
+      {"objects_total", result.objects.size()},
+      {"time_all_found_s",
+       result.all_found_s >= 0.0 ? nlohmann::json(result.all_found_s) : nlohmann::json(nullptr)},
+      {"ended_because", result.end_reason},
+      {"people", result.people},
+      {"deployment",
+       {{"square_m", config.plan_square_m},
+        {"regions_m2", m.areas},
+        {"imbalance", m.imbalance},
+        {"area_cv", m.area_cv},
+        {"contiguous", m.contiguous},
+        {"boundary_length_squares", m.boundary_length}}},
+      {"radio", toString(config.network.radio)},
+      {"sim_time_s", result.sim_time_s},
+      {"wall_time_s", result.wall_time_s},
+  };
+  io::writeFileAtomically(dir / "metrics.json",
+                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  // The plan the robots were given, as map_server reads it.
+  io::MapServerMap map;
+  map.width = result.floor_plan.width();
+  map.height = result.floor_plan.height();
+  map.resolution_m = config.plan_square_m;
+  map.origin_x_m = result.plan_origin_x_m;
+  map.origin_y_m = result.plan_origin_y_m;
+  for (int s = 0; s < result.floor_plan.size(); ++s)
+    map.cells.push_back(result.floor_plan.isFree(s) ? io::kMapFree : io::kMapOccupied);
+  io::writeMapServer(dir / "floor_plan.yaml", map);
+  io::writeColorPng(dir / "regions.png", regionsImage(result, config.plan_square_m));
+}
+
+}  // namespace hobos::mission

@@ -1,0 +1,70 @@
+// The scavenger hunt in two small rooms joined by a door: two robots split the plan, cover
+// their regions among walking people, recognize the two objects by SIFT and report them near
+// their true positions; bad worlds give clear errors.
+
+#include <gtest/gtest.h>
+
+#include "hobos/core/error.h"
+#include "hobos/mission/scavenge_mission.h"
+#include "hobos/sim/mesh_shapes.h"
+
+namespace hobos::mission {
+namespace {
+
+sim::World twoRooms() {
+  sim::World world;
+  world.name = "two_rooms";
+  world.mesh = sim::boxMesh(Vec3d(0, 0, 0), Vec3d(12, 5, 1.6), "rooms", /*inward=*/true);
+  world.mesh.append(sim::boxMesh(Vec3d(5.9, 0, 0), Vec3d(6.1, 1.8, 1.6), "wall_south"));
+  world.mesh.append(sim::boxMesh(Vec3d(5.9, 3.2, 0), Vec3d(6.1, 5, 1.6), "wall_north"));
+  world.explore_box.extend(Vec3d(0, 0, 0));
+  world.explore_box.extend(Vec3d(12, 5, 1.6));
+  world.robot_starts = {{"r1", Vec3d(1.2, 1.2, 0), 0.0}, {"r2", Vec3d(1.2, 3.8, 0), 0.0}};
+  world.objects = {{"red_box", Vec3d(4.0, 3.5, 0.15), Vec3d::Constant(0.3), 0.4},
+                   {"blue_box", Vec3d(9.5, 1.5, 0.15), Vec3d::Constant(0.3), -0.7}};
+  return world;
+}
+
+TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
+  ScavengeMissionConfig config;
+  config.robots = 2;
+  config.people = 2;
+  config.max_time_s = 400.0;
+  const ScavengeMissionResult r = runScavengeMission(twoRooms(), config);
+  std::printf("  %s after %.1f s (wall %.1f s)\n", r.end_reason.c_str(), r.sim_time_s,
+              r.wall_time_s);
+  for (const ObjectReport& o : r.objects)
+    std::printf("  %s: found %d at %.1f s by %d, %.2f m off\n", o.name.c_str(), int(o.found),
+                o.time_s, o.robot, o.error_m);
+  for (const ScavengerRun& run : r.robots)
+    std::printf("  %s: region %d (%d squares), %zu/%zu stops, %zu skipped, %.1f m, %zu repairs\n",
+                run.name.c_str(), run.region, run.region_squares, run.stops_reached,
+                run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
+  EXPECT_TRUE(r.deployment.contiguous);
+  EXPECT_NE(r.robots[0].region, r.robots[1].region);
+  for (const ScavengerRun& run : r.robots) EXPECT_FALSE(run.collided) << run.name;
+  for (const ObjectReport& o : r.objects) {
+    EXPECT_TRUE(o.found) << o.name;
+    EXPECT_LT(o.error_m, 1.0) << o.name;
+  }
+  EXPECT_EQ(r.end_reason, "every object found and known to every robot");
+  EXPECT_GE(r.all_found_s, 0.0);
+  // Found objects spread over HOBOSnet: each robot knows both at the end.
+  for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.objects_known, 2U) << run.name;
+}
+
+TEST(ScavengeMission, WorldsWithoutObjectsOrStartsAreRefused) {
+  ScavengeMissionConfig config;
+  config.robots = 2;
+  sim::World no_objects = twoRooms();
+  no_objects.objects.clear();
+  EXPECT_THROW((void)runScavengeMission(no_objects, config), InputError);
+  config.robots = 3;
+  EXPECT_THROW((void)runScavengeMission(twoRooms(), config), InputError);
+  config.robots = 2;
+  config.tour_stride = 0;
+  EXPECT_THROW((void)runScavengeMission(twoRooms(), config), InputError);
+}
+
+}  // namespace
+}  // namespace hobos::mission
