@@ -1,5 +1,6 @@
 #include "hobos/mission/scavenge_outputs.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -143,7 +144,14 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   for (int s = 0; s < result.floor_plan.size(); ++s)
     map.cells.push_back(result.floor_plan.isFree(s) ? io::kMapFree : io::kMapOccupied);
   io::writeMapServer(dir / "floor_plan.yaml", map);
-  io::writeColorPng(dir / "regions.png", regionsImage(result, config.plan_square_m));
+  // Each square as 8 x 8 pixels, to be seen.
+  const sim::ColorImage squares = regionsImage(result, config.plan_square_m);
+  constexpr int kZoom = 8;
+  sim::ColorImage zoomed(squares.width_px * kZoom, squares.height_px * kZoom);
+  for (int v = 0; v < zoomed.height_px; ++v)
+    for (int u = 0; u < zoomed.width_px; ++u)
+      std::copy_n(squares.at(u / kZoom, v / kZoom), 3, zoomed.at(u, v));
+  io::writeColorPng(dir / "regions.png", zoomed);
 }
 
 }  // namespace hobos::mission
