@@ -8,23 +8,14 @@
 #include "hobos/core/error.h"
 #include "hobos/mission/explore_mission.h"
 #include "hobos/sim/mesh_shapes.h"
+#include "support/two_rooms.h"
 
 namespace hobos::mission {
 namespace {
 
-// 12 m x 5 m, a wall across at x = 6 with a 1.4 m door, a pillar in the first room; both
-// robots start in the first room, facing its back wall.
+// Two rooms, a pillar in the first; both robots start in the first room, facing its back wall.
 sim::World pillarRoom() {
-  sim::World world;
-  world.name = "two_rooms";
-  world.mesh = sim::boxMesh(Vec3d(0, 0, 0), Vec3d(12, 5, 1.6), "rooms", /*inward=*/true);
-  world.mesh.append(sim::boxMesh(Vec3d(5.9, 0, 0), Vec3d(6.1, 1.8, 1.6), "wall_south"));
-  world.mesh.append(sim::boxMesh(Vec3d(5.9, 3.2, 0), Vec3d(6.1, 5, 1.6), "wall_north"));
-  world.mesh.append(sim::boxMesh(Vec3d(3.0, 2.0, 0), Vec3d(3.6, 2.6, 1.6), "pillar"));
-  world.explore_box.extend(Vec3d(0, 0, 0));
-  world.explore_box.extend(Vec3d(12, 5, 1.6));
-  world.robot_starts = {{"r1", Vec3d(1.2, 1.2, 0), M_PI}, {"r2", Vec3d(1.2, 3.8, 0), M_PI}};
-  return world;
+  return test::twoRooms({{"r1", Vec3d(1.2, 1.2, 0), M_PI}, {"r2", Vec3d(1.2, 3.8, 0), M_PI}});
 }
 
 ExploreMissionConfig smallConfig(int robots) {

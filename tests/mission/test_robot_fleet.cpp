@@ -18,29 +18,19 @@
 #include "hobos/mission/robot_process.h"
 #include "hobos/mission/sim_server.h"
 #include "hobos/net/transport/frame_stream.h"
-#include "hobos/sim/mesh_shapes.h"
 #include "support/temp_folder.h"
+#include "support/two_rooms.h"
 
 extern char** environ;
 
 namespace hobos::mission {
 namespace {
 
-// 12 m x 5 m, a wall across at x = 6 with a 1.4 m door, a pillar in the first room; three
-// robots start in the first room.
+// Two rooms, a pillar in the first; three robots start in the first room.
 sim::World pillarRoom() {
-  sim::World world;
-  world.name = "two_rooms";
-  world.mesh = sim::boxMesh(Vec3d(0, 0, 0), Vec3d(12, 5, 1.6), "rooms", /*inward=*/true);
-  world.mesh.append(sim::boxMesh(Vec3d(5.9, 0, 0), Vec3d(6.1, 1.8, 1.6), "wall_south"));
-  world.mesh.append(sim::boxMesh(Vec3d(5.9, 3.2, 0), Vec3d(6.1, 5, 1.6), "wall_north"));
-  world.mesh.append(sim::boxMesh(Vec3d(3.0, 2.0, 0), Vec3d(3.6, 2.6, 1.6), "pillar"));
-  world.explore_box.extend(Vec3d(0, 0, 0));
-  world.explore_box.extend(Vec3d(12, 5, 1.6));
-  world.robot_starts = {{"r0", Vec3d(1.2, 1.1, 0), M_PI},
-                        {"r1", Vec3d(1.2, 2.5, 0), M_PI},
-                        {"r2", Vec3d(1.2, 3.9, 0), M_PI}};
-  return world;
+  return test::twoRooms({{"r0", Vec3d(1.2, 1.1, 0), M_PI},
+                         {"r1", Vec3d(1.2, 2.5, 0), M_PI},
+                         {"r2", Vec3d(1.2, 3.9, 0), M_PI}});
 }
 
 // A base port with `count` free TCP ports from it (probed, then released).

@@ -6,20 +6,15 @@
 
 #include "hobos/core/error.h"
 #include "hobos/mission/scavenge_mission.h"
-#include "hobos/sim/mesh_shapes.h"
+#include "support/two_rooms.h"
 
 namespace hobos::mission {
 namespace {
 
+// Two rooms without a pillar, two robots in the first, an object in each room.
 sim::World twoRooms() {
-  sim::World world;
-  world.name = "two_rooms";
-  world.mesh = sim::boxMesh(Vec3d(0, 0, 0), Vec3d(12, 5, 1.6), "rooms", /*inward=*/true);
-  world.mesh.append(sim::boxMesh(Vec3d(5.9, 0, 0), Vec3d(6.1, 1.8, 1.6), "wall_south"));
-  world.mesh.append(sim::boxMesh(Vec3d(5.9, 3.2, 0), Vec3d(6.1, 5, 1.6), "wall_north"));
-  world.explore_box.extend(Vec3d(0, 0, 0));
-  world.explore_box.extend(Vec3d(12, 5, 1.6));
-  world.robot_starts = {{"r1", Vec3d(1.2, 1.2, 0), 0.0}, {"r2", Vec3d(1.2, 3.8, 0), 0.0}};
+  sim::World world = test::twoRooms(
+      {{"r1", Vec3d(1.2, 1.2, 0), 0.0}, {"r2", Vec3d(1.2, 3.8, 0), 0.0}}, /*pillar=*/false);
   world.objects = {{"red_box", Vec3d(4.0, 3.5, 0.15), Vec3d::Constant(0.3), 0.4},
                    {"blue_box", Vec3d(9.5, 1.5, 0.15), Vec3d::Constant(0.3), -0.7}};
   return world;
