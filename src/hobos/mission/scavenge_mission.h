@@ -40,10 +40,10 @@ struct ScavengeMissionConfig {
   double image_hz = 2.0;     // camera images searched for objects
   // The floor plan the robots receive: the world's surface between these heights above the
   // floor, on squares of plan_square_m for deployment and nav_cell_m for D* Lite.
-  double plan_square_m = 0.5;
+  double plan_square_m = 0.25;
   double nav_cell_m = 0.1;
   double slice_min_m = 0.05, slice_max_m = 1.2;
-  int tour_stride = 4;  // deployment squares between two stops of a tour (2 m)
+  int tour_stride = 8;  // deployment squares between two stops of a tour (2 m)
   int people = 6;       // walking between random points of the free floor
   double people_speed_mps = 0.8;
   double people_update_hz = 5.0;  // how often the people's positions reach the sensors
