@@ -72,13 +72,17 @@ bool StopNavigator::planToStop(const sim::Pose2d& pose) {
   const auto goal = there ? nearestFree(*there) : std::nullopt;
   planned_ = start && goal && planner_->plan(*start, *goal);
   path_.clear();
-  if (!planned_) return false;
+  if (planned_) followPlannerPath();
+  return planned_;
+}
+
+void StopNavigator::followPlannerPath() {
+  path_.clear();
   for (const plan::Cell& c : planner_->path()) {
-    const Eigen::Vector2d p = map.centerOf(c);
+    const Eigen::Vector2d p = planner_->map().centerOf(c);
     path_.emplace_back(p.x(), p.y(), 0.0);
   }
   tracker_.setPath(path_);
-  return true;
 }
 
 void StopNavigator::nextStop(bool reached) {
@@ -152,11 +156,7 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
     ++failures_;
     return;
   }
-  for (const plan::Cell& c : planner_->path()) {
-    const Eigen::Vector2d p = planner_->map().centerOf(c);
-    path_.emplace_back(p.x(), p.y(), 0.0);
-  }
-  tracker_.setPath(path_);
+  followPlannerPath();
 }
 
 sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,

@@ -68,6 +68,7 @@ class StopNavigator {
  private:
   [[nodiscard]] std::optional<plan::Cell> nearestFree(plan::Cell c) const;
   bool planToStop(const sim::Pose2d& pose);
+  void followPlannerPath();  // the planner's path, in metres, to the tracker
   void nextStop(bool reached);
   void markReadings(double time_s, const sim::Pose2d& pose,
                     const std::vector<RangeReading>& readings);

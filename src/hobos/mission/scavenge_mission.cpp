@@ -220,7 +220,6 @@ std::vector<sim::Walker> makePeople(const sim::OccupancySlice& nav,
 ScavengeMissionConfig::ScavengeMissionConfig() {
   camera.width_px = 640;
   camera.height_px = 480;
-  robot.camera_height_m = camera_height_m;
   agent.navigation.tracker.reference_speed_mps = 0.3;  // the ER1 is slower than a Pioneer
   agent.navigation.tracker.max_speed_mps = 0.3;
 }
