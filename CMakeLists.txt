@@ -26,8 +26,9 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
-# features2d (SIFT, matchers), calib3d (essential matrices, for checks) and imgproc: vision layer.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc features2d calib3d)
+# The vision layer: features2d (SIFT, matchers), flann (the view map index), calib3d
+# (essential matrices, for checks), imgproc and imgcodecs.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc flann features2d calib3d)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
