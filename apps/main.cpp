@@ -475,6 +475,7 @@ struct ScavengeOptions {
   int people = 6;
   double max_time_s = 900.0;
   std::string radio = "ideal";
+  std::string localization = "vision";
   fs::path out = "hobos-scavenge";
 };
 
@@ -505,6 +506,11 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
   cmd->add_option("--radio", o.radio, "How HOBOSnet's frames travel: ideal or range")
       ->check(CLI::IsMember({"ideal", "range"}))
       ->capture_default_str();
+  cmd->add_option("--localization", o.localization,
+                  "vision: a first run gathers each robot's view map, then Markov localization "
+                  "corrects the odometry; odometry: the drifting odometry alone")
+      ->check(CLI::IsMember({"vision", "odometry"}))
+      ->capture_default_str();
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -517,8 +523,11 @@ int runScavenge(const ScavengeOptions& o) {
   config.max_time_s = o.max_time_s;
   config.network.radio =
       o.radio == "range" ? mission::RadioMode::kRange : mission::RadioMode::kIdeal;
-  std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio\n",
-              world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str());
+  config.localization = o.localization == "odometry" ? mission::ScavengeLocalization::kOdometry
+                                                     : mission::ScavengeLocalization::kVision;
+  std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s localization\n",
+              world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str(),
+              o.localization.c_str());
   ProgressBar bar("objects found");
   bar(0, world.objects.size());
   const mission::ScavengeMissionResult result = mission::runScavengeMission(
@@ -531,11 +540,20 @@ int runScavenge(const ScavengeOptions& o) {
                   result.robots[std::size_t(obj.robot)].name.c_str(), obj.time_s, obj.error_m);
     else
       std::printf("%s: not found\n", obj.name.c_str());
-  for (const mission::ScavengerRun& run : result.robots)
+  for (const mission::ScavengerRun& run : result.robots) {
+    if (run.localized_images > 0)
+      std::printf(
+          "%s: first run %.0f s, %zu views in %zu locations; HMM right in %.0f%% of %zu "
+          "images (naive %.0f%%); %.2f m RMS off (odometry alone %.2f m)\n",
+          run.name.c_str(), run.first_run_s, run.map_views, run.map_locations,
+          100.0 * double(run.hmm_right) / double(run.localized_images), run.localized_images,
+          100.0 * double(run.naive_right) / double(run.localized_images), run.localization.rmse_m,
+          run.odometry_localization.rmse_m);
     std::printf("%s: region of %.0f m2, %zu/%zu stops, %.1f m driven, %zu repairs%s\n",
                 run.name.c_str(), run.region_squares * config.plan_square_m * config.plan_square_m,
                 run.stops_reached, run.tour_world.size(), run.distance_m, run.replans,
                 run.done_reason.empty() ? "" : (", " + run.done_reason).c_str());
+  }
   std::printf("%s after %.1f s; %.1f s wall time; wrote %s/metrics.json\n",
               result.end_reason.c_str(), result.sim_time_s, result.wall_time_s, o.out.c_str());
   return 0;

@@ -110,7 +110,7 @@ TEST(VisualLocalizer, ABlindCameraKeepsTheOdometryAndBadInputIsRefused) {
   EXPECT_DOUBLE_EQ(unchanged.y_m, 2.2);
 
   VisualLocalizerConfig bad;
-  bad.gain = 0.0;
+  bad.gate_sigma = 0.0;
   EXPECT_THROW(VisualLocalizer(map, robotCamera(), scene.camera.intrinsics(), bad), InputError);
   EXPECT_THROW(VisualLocalizer(map, robotCamera(), PinholeIntrinsics{}), InputError);
   std::vector<vision::MapView> no_pose{map->view(0), map->view(1)};

@@ -35,6 +35,12 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
     std::printf("  %s: region %d (%d squares), %zu/%zu stops, %zu skipped, %.1f m, %zu repairs\n",
                 run.name.c_str(), run.region, run.region_squares, run.stops_reached,
                 run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
+  for (const ScavengerRun& run : r.robots)
+    std::printf("  %s: first run %.0f s, %zu views, %zu locations; HMM right %zu/%zu (naive %zu), "
+                "%zu fixes, %zu refused; %.2f m RMS off (odometry %.2f m)\n",
+                run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, run.hmm_right,
+                run.localized_images, run.naive_right, run.fixes, run.fixes_refused,
+                run.localization.rmse_m, run.odometry_localization.rmse_m);
   EXPECT_TRUE(r.deployment.contiguous);
   EXPECT_NE(r.robots[0].region, r.robots[1].region);
   for (const ScavengerRun& run : r.robots) EXPECT_FALSE(run.collided) << run.name;
@@ -44,6 +50,15 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
   }
   EXPECT_EQ(r.end_reason, "every object found and known to every robot");
   EXPECT_GE(r.all_found_s, 0.0);
+  // Vision localization against the first run's views: the HMM's location is mostly the right
+  // one, and the pose stays near the truth.
+  for (const ScavengerRun& run : r.robots) {
+    EXPECT_GT(run.map_locations, 2U) << run.name;
+    ASSERT_GT(run.localized_images, 20U) << run.name;
+    EXPECT_GE(double(run.hmm_right), 0.8 * double(run.localized_images)) << run.name;
+    EXPECT_GT(run.fixes, run.localized_images / 2) << run.name;
+    EXPECT_LT(run.localization.rmse_m, 0.2) << run.name;
+  }
   // Found objects spread over HOBOSnet: each robot knows both at the end.
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.objects_known, 2U) << run.name;
 }

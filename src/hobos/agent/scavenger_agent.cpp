@@ -19,12 +19,14 @@ bool ScavengerAgentConfig::isValid(std::string* error) const {
 ScavengerAgent::ScavengerAgent(RobotId id, const plan::GridMap& floor_plan,
                                std::vector<Eigen::Vector2d> tour_world,
                                std::shared_ptr<const ObjectCatalog> catalog,
-                               const Transform& T_robot_camera, const ScavengerAgentConfig& config)
+                               const Transform& T_robot_camera, const ScavengerAgentConfig& config,
+                               std::unique_ptr<VisualLocalizer> localizer)
     : id_(id),
       config_(config),
       catalog_(std::move(catalog)),
       T_robot_camera_(T_robot_camera),
-      navigator_(floor_plan, std::move(tour_world), config.navigation) {
+      navigator_(floor_plan, std::move(tour_world), config.navigation),
+      localizer_(std::move(localizer)) {
   std::string error;
   if (!config.isValid(&error)) throw InputError("scavenger config: " + error);
   if (!catalog_ || catalog_->database.empty())
@@ -35,8 +37,12 @@ ScavengerAgent::ScavengerAgent(RobotId id, const plan::GridMap& floor_plan,
 }
 
 void ScavengerAgent::onOdometry(double, const sim::Pose2d& pose, double floor_z_m) {
-  pose_ = pose;
+  odometry_ = pose;
   floor_z_m_ = floor_z_m;
+}
+
+sim::Pose2d ScavengerAgent::pose() const {
+  return localizer_ ? localizer_->pose(odometry_) : odometry_;
 }
 
 std::optional<Vec3d> ScavengerAgent::locate(const vision::ImageFeatures& scene, int view_index,
@@ -64,7 +70,7 @@ std::optional<Vec3d> ScavengerAgent::locate(const vision::ImageFeatures& scene, 
   const Vec3d ray_camera = Vec3d((u - intrinsics.cx_px) / intrinsics.fx_px,
                                  (v - intrinsics.cy_px) / intrinsics.fy_px, 1.0)
                                .normalized();
-  const Transform T_world_camera = sim::toTransform(pose_, floor_z_m_) * T_robot_camera_;
+  const Transform T_world_camera = sim::toTransform(pose(), floor_z_m_) * T_robot_camera_;
   return T_world_camera * (range_m * ray_camera);
 }
 
@@ -73,6 +79,7 @@ void ScavengerAgent::onImage(double time_s, const vision::GreyImage& image,
   if (done()) return;
   const auto start = std::chrono::steady_clock::now();
   const vision::ImageFeatures scene = vision::extractSiftFeatures(image, config_.sift);
+  if (localizer_) last_localization_ = localizer_->onImage(scene, odometry_);
   if (!scene.empty()) {
     const std::vector<vision::ObjectRecognition> results =
         vision::recognizeObjects(catalog_->database, scene, config_.recognition);
@@ -116,7 +123,7 @@ sim::Velocity ScavengerAgent::step(double time_s) {
       done_reason_ = navigator_.done() ? "its tour is done" : "every object is found";
     return {};
   }
-  return navigator_.step(time_s, pose_, readings_);
+  return navigator_.step(time_s, pose(), readings_);
 }
 
 std::vector<ObjectSighting> ScavengerAgent::takeSightings() {

@@ -5,6 +5,9 @@
 // its pose, the bearing of the matched keys' centre and the range from their scale against the
 // database view's. Objects the fleet reports (over HOBOSnet) are known found too; the robot is
 // done when its tour is or when every object of the list is known found.
+//
+// Its pose is the odometry's, or, given a view map of a first run, the odometry corrected by
+// vision Markov localization (visual_localizer.h) on the same images.
 
 #include <memory>
 #include <optional>
@@ -13,6 +16,7 @@
 
 #include "hobos/agent/object_catalog.h"
 #include "hobos/agent/stop_navigator.h"
+#include "hobos/agent/visual_localizer.h"
 #include "hobos/core/camera.h"
 #include "hobos/core/ids.h"
 #include "hobos/vision/geometric_verification.h"
@@ -46,12 +50,14 @@ struct ObjectSighting {
 class ScavengerAgent {
  public:
   // `floor_plan`: the known map (geometry set); `tour_world`: its region's stops, in order;
-  // `T_robot_camera`: the camera on the robot (z forward, x right, y down). Throws InputError
-  // for an invalid config, an empty plan or an empty catalog.
+  // `T_robot_camera`: the camera on the robot (z forward, x right, y down); `localizer`: none
+  // to go by odometry. Throws InputError for an invalid config, an empty plan or an empty
+  // catalog.
   ScavengerAgent(RobotId id, const plan::GridMap& floor_plan,
                  std::vector<Eigen::Vector2d> tour_world,
                  std::shared_ptr<const ObjectCatalog> catalog, const Transform& T_robot_camera,
-                 const ScavengerAgentConfig& config = {});
+                 const ScavengerAgentConfig& config = {},
+                 std::unique_ptr<VisualLocalizer> localizer = nullptr);
 
   void onOdometry(double time_s, const sim::Pose2d& pose, double floor_z_m = 0.0);
   void onRanges(std::vector<RangeReading> readings) { readings_ = std::move(readings); }
@@ -64,6 +70,13 @@ class ScavengerAgent {
   [[nodiscard]] std::vector<ObjectSighting> takeSightings();
 
   [[nodiscard]] RobotId id() const { return id_; }
+  // Where the robot believes it is: the odometry, corrected when it localizes by vision.
+  [[nodiscard]] sim::Pose2d pose() const;
+  [[nodiscard]] const VisualLocalizer* localizer() const { return localizer_.get(); }
+  // The localization of the last image (when localizing by vision).
+  [[nodiscard]] const std::optional<LocalizationStep>& lastLocalization() const {
+    return last_localization_;
+  }
   [[nodiscard]] bool done() const;
   [[nodiscard]] const std::string& doneReason() const { return done_reason_; }
   [[nodiscard]] const std::vector<ObjectSighting>& sightings() const { return sightings_; }
@@ -82,7 +95,9 @@ class ScavengerAgent {
   std::shared_ptr<const ObjectCatalog> catalog_;
   Transform T_robot_camera_;
   StopNavigator navigator_;
-  sim::Pose2d pose_{};
+  std::unique_ptr<VisualLocalizer> localizer_;
+  std::optional<LocalizationStep> last_localization_;
+  sim::Pose2d odometry_{};
   double floor_z_m_ = 0.0;
   std::vector<RangeReading> readings_;
   std::vector<char> known_found_;  // per object: by this robot or the fleet

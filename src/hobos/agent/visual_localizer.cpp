@@ -52,10 +52,11 @@ bool VisualLocalizerConfig::isValid(std::string* error) const {
       !ransac.isValid(error))
     return false;
   if (fix_views < 1 || min_view_matches < 4) return fail("fix_views >= 1, min_view_matches >= 4");
-  if (!(bearing_sigma_rad > 0.0) || !(prior_sigma_m > 0.0) || !(near_view_sigma_m > 0.0))
-    return fail("sigmas must be > 0");
-  if (!(max_jump_m > 0.0) || !(max_turn_rad > 0.0)) return fail("gates must be > 0");
-  if (!(gain > 0.0 && gain <= 1.0)) return fail("gain must be in (0, 1]");
+  for (const double sigma : {start_sigma_m, start_sigma_rad, image_noise, min_bearing_sigma_rad,
+                             near_view_sigma_m, heading_sigma_rad, gate_sigma})
+    if (!(sigma > 0.0)) return fail("sigmas, the image noise and the gate must be > 0");
+  for (const double growth : {sigma_m_per_m, sigma_rad_per_m, sigma_rad_per_rad})
+    if (!(growth >= 0.0)) return fail("the prediction's growth must be >= 0");
   return true;
 }
 
@@ -70,6 +71,8 @@ VisualLocalizer::VisualLocalizer(std::shared_ptr<const vision::ViewMap> map,
       index_(*map_, config.index),
       hmm_(map_->graph().transitionMatrix(), config.hmm),
       R_level_current_(levellingOf(T_robot_camera.linear())) {
+  P_.diagonal() << std::pow(config.start_sigma_m, 2), std::pow(config.start_sigma_m, 2),
+      std::pow(config.start_sigma_rad, 2);
   std::string error;
   if (!config.isValid(&error)) throw InputError("visual localizer: " + error);
   if (!intrinsics.isValid(&error)) throw InputError("visual localizer: intrinsics: " + error);
@@ -101,20 +104,33 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
   });
   if (int(views.size()) > config_.fix_views) views.resize(std::size_t(config_.fix_views));
 
-  // The camera's centre and heading predicted from the odometry.
+  // Prediction: the estimate follows the odometry, its uncertainty grows with the motion.
+  if (last_odometry_) {
+    const sim::Pose2d delta = sim::between(*last_odometry_, odometry);
+    const double metres = std::hypot(delta.x_m, delta.y_m);
+    P_(0, 0) += std::pow(config_.sigma_m_per_m * metres, 2);
+    P_(1, 1) += std::pow(config_.sigma_m_per_m * metres, 2);
+    P_(2, 2) += std::pow(
+        config_.sigma_rad_per_m * metres + config_.sigma_rad_per_rad * std::abs(delta.yaw_rad), 2);
+  }
+  last_odometry_ = odometry;
   const sim::Pose2d predicted = pose(odometry);
+
+  // The camera's centre predicted, and the camera's heading on the robot.
   const Eigen::Vector2d t_robot_camera = T_robot_camera_.translation().head<2>();
   const Vec3d forward_robot =
       T_robot_camera_.linear() * R_level_current_.transpose() * Vec3d::UnitZ();
   const double camera_yaw_in_robot = std::atan2(forward_robot.y(), forward_robot.x());
   const Eigen::Vector2d prior =
       Eigen::Vector2d(predicted.x_m, predicted.y_m) + rotated(predicted.yaw_rad, t_robot_camera);
+  const Eigen::Matrix2d P_xy = P_.topLeftCorner<2, 2>();
+  const double predicted_camera_yaw = predicted.yaw_rad + camera_yaw_in_robot;
+  const double gate2 = config_.gate_sigma * config_.gate_sigma;
 
-  // Normal equations of the rays, the view points and the prior (see the header).
-  Eigen::Matrix2d H = Eigen::Matrix2d::Identity() / std::pow(config_.prior_sigma_m, 2);
-  Eigen::Vector2d b = H * prior;
-  double sin_sum = 0.0, cos_sum = 0.0;
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> rays;  // centre, direction
+  // The update in information form: the prior plus every ray and view point the gate keeps.
+  Eigen::Matrix2d information = P_xy.inverse();
+  Eigen::Vector2d b = information * prior;
+  double yaw_information = 0.0, yaw_weighted = 0.0;  // headings, as offsets from the prediction
   for (const int v : views) {
     if (c.view_matches[std::size_t(v)] < config_.min_view_matches) break;
     const vision::MapView& view = map_->view(v);
@@ -132,50 +148,66 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
     const Eigen::Vector2d forward = (R_world_level * Vec3d::UnitZ()).head<2>().normalized();
     const Eigen::Vector2d right = (R_world_level * Vec3d::UnitX()).head<2>().normalized();
     const Eigen::Vector2d centre = view.T_world_camera->translation().head<2>();
-    const double yaw = std::atan2(forward.y(), forward.x()) + r.motion.theta_rad;  // > 0: left
-    sin_sum += std::sin(yaw);
-    cos_sum += std::cos(yaw);
-    ++step.rays;
-    if (!r.motion.translation_observable) {  // no parallax: at the view
-      const double w = 1.0 / std::pow(config_.near_view_sigma_m, 2);
-      H += w * Eigen::Matrix2d::Identity();
-      b += w * centre;
+    // The heading: the view's plus the turn (theta > 0: to the left).
+    const double yaw_offset = sim::wrapAngle(std::atan2(forward.y(), forward.x()) +
+                                             r.motion.theta_rad - predicted_camera_yaw);
+    if (yaw_offset * yaw_offset >
+        gate2 * (P_(2, 2) + config_.heading_sigma_rad * config_.heading_sigma_rad)) {
+      ++step.outliers;
       continue;
     }
-    const Vec3d d = r.motion.secondCentreDirectionInFirst();
-    const Eigen::Vector2d direction = (d.x() * right + d.z() * forward).normalized();
-    const Eigen::Vector2d normal(-direction.y(), direction.x());
-    const double range = std::max(0.3, (prior - centre).norm());
-    const double w = 1.0 / std::pow(config_.bearing_sigma_rad * range, 2);
-    H += w * normal * normal.transpose();
-    b += w * normal * normal.dot(centre);
-    rays.emplace_back(centre, direction);
+    if (!r.motion.translation_observable) {  // no parallax: at the view
+      const Eigen::Matrix2d S =
+          P_xy + std::pow(config_.near_view_sigma_m, 2) * Eigen::Matrix2d::Identity();
+      const Eigen::Vector2d innovation = centre - prior;
+      if (innovation.dot(S.inverse() * innovation) > gate2) {
+        ++step.outliers;
+        continue;
+      }
+      const double w = 1.0 / std::pow(config_.near_view_sigma_m, 2);
+      information += w * Eigen::Matrix2d::Identity();
+      b += w * centre;
+    } else {
+      const Vec3d d = r.motion.secondCentreDirectionInFirst();
+      const Eigen::Vector2d direction = (d.x() * right + d.z() * forward).normalized();
+      const Eigen::Vector2d normal(-direction.y(), direction.x());
+      const double bearing_sigma = std::max(config_.min_bearing_sigma_rad,
+                                            config_.image_noise / r.motion.median_parallax_rad);
+      const double sigma = bearing_sigma * std::max(0.3, (prior - centre).norm());
+      const double innovation = normal.dot(centre - prior);
+      if (direction.dot(prior - centre) < 0.0 ||
+          innovation * innovation > gate2 * (sigma * sigma + normal.dot(P_xy * normal))) {
+        ++step.outliers;
+        continue;
+      }
+      const double w = 1.0 / (sigma * sigma);
+      information += w * normal * normal.transpose();
+      b += w * normal * normal.dot(centre);
+    }
+    const double w_yaw = 1.0 / std::pow(config_.heading_sigma_rad, 2);
+    yaw_information += w_yaw;
+    yaw_weighted += w_yaw * yaw_offset;
+    ++step.rays;
   }
   if (step.rays == 0) {
-    step.why_not = "no view of the location gave an offset";
+    step.why_not = step.outliers > 0 ? "every view's offset is an outlier"
+                                     : "no view of the location gave an offset";
+    refused_ += step.outliers > 0;
     return step;
   }
-  const Eigen::Vector2d camera_xy = H.ldlt().solve(b);
-  for (const auto& [centre, direction] : rays)
-    if (direction.dot(camera_xy - centre) < -0.2) {
-      step.why_not = "the fix lies behind a view";
-      ++refused_;
-      return step;
-    }
-  const double base_yaw = sim::wrapAngle(std::atan2(sin_sum, cos_sum) - camera_yaw_in_robot);
+  const Eigen::Matrix2d P_xy_after = information.inverse();
+  const Eigen::Vector2d camera_xy = P_xy_after * b;
+  // The heading: a scalar Kalman update by the views' mean.
+  const double yaw_measured_variance = 1.0 / yaw_information;
+  const double K = P_(2, 2) / (P_(2, 2) + yaw_measured_variance);
+  const double base_yaw = sim::wrapAngle(predicted.yaw_rad + K * (yaw_weighted / yaw_information));
   const Eigen::Vector2d base_xy = camera_xy - rotated(base_yaw, t_robot_camera);
   step.fix = {base_xy.x(), base_xy.y(), base_yaw};
-  const sim::Pose2d off = sim::between(predicted, step.fix);
-  if (std::hypot(off.x_m, off.y_m) > config_.max_jump_m ||
-      std::abs(off.yaw_rad) > config_.max_turn_rad) {
-    step.why_not = "the fix is too far from the estimate";
-    ++refused_;
-    return step;
-  }
-  // Move the estimate `gain` of the way, then keep the odometry's increments from there.
-  const sim::Pose2d target = sim::compose(
-      predicted, {config_.gain * off.x_m, config_.gain * off.y_m, config_.gain * off.yaw_rad});
-  correction_ = sim::compose(target, sim::between(odometry, sim::Pose2d{}));
+  const double yaw_variance_after = (1.0 - K) * P_(2, 2);
+  P_.setZero();
+  P_.topLeftCorner<2, 2>() = P_xy_after;
+  P_(2, 2) = yaw_variance_after;
+  correction_ = sim::compose(step.fix, sim::between(odometry, sim::Pose2d{}));
   step.fixed = true;
   ++fixes_;
   return step;

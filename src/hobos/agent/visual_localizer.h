@@ -7,18 +7,17 @@
 //
 // The essential matrix gives the turn from a view and the direction, not the length, of the
 // displacement. So the position comes from several views of the HMM's location at once: each
-// view's recorded pose and the direction give a ray the robot stands on, and the fix is the
-// point nearest the rays, weighted by bearing noise at the range, with the odometry's position
-// as a weak prior (one ray alone fixes only the position across it). A view from which no
-// translation shows (no parallax) puts the robot at the view. The heading is the views'
-// headings plus their turns, averaged. (The paper gives none of this; Kosecka et al. 2005,
-// which it follows, use the best view alone.)
-//
-// The estimate is the odometry times a correction; an accepted fix moves the estimate `gain`
-// of the way to it. A fix far from the estimate (a wrong location the HMM has not left yet)
-// is refused.
+// view's recorded pose and the direction give a ray the robot stands on (a view from which no
+// translation shows puts the robot at the view), and the heading is the view's heading plus
+// the turn. (The paper gives none of this; Kosecka et al. 2005, which it follows, use the best
+// view alone.) These are measurements of a small Kalman filter whose prediction is the
+// odometry: its uncertainty grows with the distance driven, each ray's with its range and the
+// inverse of the image motion it rests on (a short baseline gives a poor direction). A ray or
+// heading more than gate_sigma standard deviations from the prediction is an outlier (the
+// HMM in a wrong location, a view of a place that looks alike) and is dropped.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hobos/core/camera.h"
@@ -39,12 +38,16 @@ struct VisualLocalizerConfig {
   int query_keys = 800;       // the image's strongest keys used (0: all)
   int fix_views = 3;          // the best matched views of the HMM's location
   int min_view_matches = 16;  // a view with fewer matched keys gives no ray
-  double bearing_sigma_rad = 0.05;
-  double prior_sigma_m = 0.5;      // the estimate's position as the fix's prior
-  double near_view_sigma_m = 0.3;  // no parallax: the robot is at the view
-  double max_jump_m = 1.5;         // a fix farther from the estimate is refused
-  double max_turn_rad = 0.5;
-  double gain = 0.5;  // share of a fix's offset from the estimate applied
+  // The prediction's uncertainty: at the start, and its growth per metre driven and per radian
+  // turned (standard deviations; generous against the simulator's 1% odometry).
+  double start_sigma_m = 0.1, start_sigma_rad = 0.05;
+  double sigma_m_per_m = 0.05, sigma_rad_per_m = 0.02, sigma_rad_per_rad = 0.02;
+  // A ray's direction: image_noise / (median image motion), at least min_bearing_sigma_rad.
+  double image_noise = 0.003;  // normalized image units (~2 px at 640 px and 60 deg)
+  double min_bearing_sigma_rad = 0.02;
+  double near_view_sigma_m = 0.1;   // no parallax: the robot is at the view
+  double heading_sigma_rad = 0.03;  // per view
+  double gate_sigma = 3.0;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
@@ -55,6 +58,7 @@ struct LocalizationStep {
   bool fixed = false;                 // a fix was accepted
   sim::Pose2d fix{};                  // the fix, when there was one (accepted or not)
   int rays = 0;                       // views that gave the fix
+  int outliers = 0;                   // views whose offset the gate dropped
   std::string why_not;                // no fix: why
 };
 
@@ -73,7 +77,9 @@ class VisualLocalizer {
 
   [[nodiscard]] const vision::ViewMap& map() const { return *map_; }
   [[nodiscard]] std::size_t fixes() const { return fixes_; }
-  [[nodiscard]] std::size_t refused() const { return refused_; }
+  [[nodiscard]] std::size_t refused() const { return refused_; }  // every view an outlier
+  // The estimate's covariance (x, y, yaw).
+  [[nodiscard]] const Mat3d& covariance() const { return P_; }
 
  private:
   std::shared_ptr<const vision::ViewMap> map_;
@@ -84,6 +90,8 @@ class VisualLocalizer {
   vision::MarkovLocalizer hmm_;
   Mat3d R_level_current_;
   sim::Pose2d correction_{};  // pose = correction (+) odometry
+  std::optional<sim::Pose2d> last_odometry_;
+  Mat3d P_ = Mat3d::Zero();
   std::size_t fixes_ = 0, refused_ = 0;
 };
 

@@ -215,6 +215,32 @@ std::vector<sim::Walker> makePeople(const sim::OccupancySlice& nav,
   return people;
 }
 
+// The right location of an image: that of the map view nearest the true camera pose, by
+// |dp| + 0.5 m per radian between the optical axes (the pose judge of docs/benchmarks.md).
+int rightLocation(const vision::ViewMap& map, const Transform& T_world_camera) {
+  int best = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < map.viewCount(); ++v) {
+    const Transform& T = *map.view(v).T_world_camera;
+    const double angle =
+        std::acos(std::clamp(T.linear().col(2).dot(T_world_camera.linear().col(2)), -1.0, 1.0));
+    const double cost = (T.translation() - T_world_camera.translation()).norm() + 0.5 * angle;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = v;
+    }
+  }
+  return best < 0 ? -1 : map.locationOf(best);
+}
+
+void judgeLocalization(const vision::ViewMap& map, const agent::LocalizationStep& step,
+                       const Transform& T_world_camera, ScavengerRun& run) {
+  const int right = rightLocation(map, T_world_camera);
+  ++run.localized_images;
+  run.hmm_right += step.location.location == right;
+  run.naive_right += step.naive_location == right;
+}
+
 }  // namespace
 
 ScavengeMissionConfig::ScavengeMissionConfig() {
@@ -245,6 +271,8 @@ bool ScavengeMissionConfig::isValid(std::string* error) const {
   if (!robot.isValid(&inner)) return fail("robot: " + inner);
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
   if (!agent.isValid(&inner)) return fail("agent: " + inner);
+  if (!first_run.isValid(&inner)) return fail(inner);
+  if (!localizer.isValid(&inner)) return fail("localizer: " + inner);
   if (!deployment.isValid(&inner)) return fail("deployment: " + inner);
   if (network.radio == RadioMode::kInProcess) return fail("radio: ideal or range");
   if (!network.net.isValid(&inner)) return fail(inner);
@@ -305,27 +333,20 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
       assignRegions(d.region, d.equalized, start_xy, config.plan_square_m, plan_slice.origin_x_m,
                     plan_slice.origin_y_m);
 
-  struct Robot {
-    sim::DiffDriveRobot body;
-    sim::DriftingOdometry odometry;
-    std::vector<sim::ProximitySensor> infrared;
-    std::unique_ptr<agent::ScavengerAgent> agent;
-  };
   const Transform T_robot_camera =
       robotCamera(config.camera_height_m, config.camera_pitch_down_rad);
   const sim::ColorCamera camera(config.camera);
   const std::vector<int> areas = d.equalized.areas();
-  std::vector<Robot> robots;
+  std::vector<sim::DiffDriveConfig> bodies;
   for (int i = 0; i < config.robots; ++i) {
     const sim::RobotStart& s = world.robot_starts[std::size_t(i)];
-    const sim::Pose2d start{s.position_world.x(), s.position_world.y(), s.yaw_rad};
     if (const std::string problem =
             io::robotStartProblem(caster, seen, s, config.robot.footprint_radius_m);
         !problem.empty())
       throw InputError(problem);
     ScavengerRun run;
     run.name = s.name.empty() ? "robot" + std::to_string(i) : s.name;
-    run.start = start;
+    run.start = {s.position_world.x(), s.position_world.y(), s.yaw_rad};
     run.region = region_of[std::size_t(i)];
     run.region_squares = areas[std::size_t(run.region)];
     for (const int stop :
@@ -333,18 +354,56 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
       run.tour_world.push_back(plan_slice.center(d.region.xOf(stop), d.region.yOf(stop)));
     sim::DiffDriveConfig body = config.robot;
     body.floor_z_m = s.position_world.z();
+    bodies.push_back(body);
+    result.robots.push_back(std::move(run));
+  }
+
+  // The first run, each robot on its own (the robots do not see each other), through the
+  // building without people and objects.
+  const bool by_vision = config.localization == ScavengeLocalization::kVision;
+  std::vector<FirstRun> first_runs(std::size_t(config.robots));
+  if (by_vision) {
+    const sim::RayCaster building(world.mesh);
+    FirstRunConfig first_run = config.first_run;  // the hunt's control rate and keys
+    first_run.control_hz = config.control_hz;
+    first_run.sift = config.agent.sift;
+    tbb::parallel_for(std::size_t{0}, first_runs.size(), [&](std::size_t i) {
+      ScavengerRun& run = result.robots[i];
+      first_runs[i] = driveFirstRun(building, nav, run.tour_world, run.start, bodies[i],
+                                    config.agent.navigation, camera, T_robot_camera, first_run,
+                                    config.seed * 7717 + i);
+      run.first_run_s = first_runs[i].time_s;
+      run.first_run_distance_m = first_runs[i].distance_m;
+      run.map_views = std::size_t(first_runs[i].map->viewCount());
+      run.map_locations = std::size_t(first_runs[i].map->locationCount());
+    });
+  }
+
+  struct Robot {
+    sim::DiffDriveRobot body;
+    sim::DriftingOdometry odometry;
+    std::vector<sim::ProximitySensor> infrared;
+    std::unique_ptr<agent::ScavengerAgent> agent;
+  };
+  std::vector<Robot> robots;
+  for (int i = 0; i < config.robots; ++i) {
+    const ScavengerRun& run = result.robots[std::size_t(i)];
     std::vector<sim::ProximitySensor> infrared;
     for (sim::ProximitySensorConfig c : sim::hobosInfraredPair()) {
       c.seed = config.seed * 31 + std::uint64_t(i) * 2 + infrared.size();
       infrared.emplace_back(c);
     }
-    robots.push_back(
-        Robot{sim::DiffDriveRobot(body, start),
-              sim::DriftingOdometry(config.odometry, config.seed * 1000 + std::uint64_t(i), start),
-              std::move(infrared),
-              std::make_unique<agent::ScavengerAgent>(RobotId(i), nav, run.tour_world, catalog,
-                                                      T_robot_camera, config.agent)});
-    result.robots.push_back(std::move(run));
+    std::unique_ptr<agent::VisualLocalizer> localizer;
+    if (by_vision)
+      localizer = std::make_unique<agent::VisualLocalizer>(
+          first_runs[std::size_t(i)].map, T_robot_camera, camera.intrinsics(), config.localizer);
+    robots.push_back(Robot{
+        sim::DiffDriveRobot(bodies[std::size_t(i)], run.start),
+        sim::DriftingOdometry(config.odometry, config.seed * 1000 + std::uint64_t(i), run.start),
+        std::move(infrared),
+        std::make_unique<agent::ScavengerAgent>(RobotId(i), nav, run.tour_world, catalog,
+                                                T_robot_camera, config.agent,
+                                                std::move(localizer))});
   }
   for (const sim::ObjectToFind& o : world.objects) {
     ObjectReport report;
@@ -408,6 +467,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
         const sim::ColorImage image =
             camera.render(scene, labels, T_world_camera, std::uint64_t(clock.tick()) * 64 + i);
         r.agent->onImage(now, greyOf(image), camera.intrinsics());
+        if (const auto& step = r.agent->lastLocalization(); step && r.agent->localizer())
+          judgeLocalization(r.agent->localizer()->map(), *step, T_world_camera, result.robots[i]);
       });
     }
     bool all_done = true;
@@ -416,7 +477,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
       ScavengerRun& run = result.robots[i];
       const double z = r.body.config().floor_z_m;
       run.true_trajectory.push_back({now, r.body.T_world_base()});
-      run.estimated_trajectory.push_back({now, r.odometry.T_world_robot(z)});
+      run.estimated_trajectory.push_back({now, sim::toTransform(r.agent->pose(), z)});
+      run.odometry_trajectory.push_back({now, r.odometry.T_world_robot(z)});
       const sim::Velocity command = run.collided ? sim::Velocity{} : r.agent->step(now);
       for (const agent::ObjectSighting& s : r.agent->takeSightings()) {
         run.sightings.push_back(s);
@@ -439,7 +501,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     }
     if (state_rate.due(clock.tick()))
       for (std::size_t i = 0; i < n; ++i) {
-        const sim::Pose2d e = robots[i].odometry.estimate();
+        const sim::Pose2d e = robots[i].agent->pose();
         network.transport().handle(
             i, network.transport().node(i).broadcastState({Vec3d(e.x_m, e.y_m, floor_z), now}, now),
             now);
@@ -477,6 +539,11 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     run.done_reason = a.doneReason();
     run.objects_known = network.transport().node(i).objects().size();
     run.localization = trajectoryError(run.true_trajectory, run.estimated_trajectory);
+    run.odometry_localization = trajectoryError(run.true_trajectory, run.odometry_trajectory);
+    if (const agent::VisualLocalizer* localizer = a.localizer()) {
+      run.fixes = localizer->fixes();
+      run.fixes_refused = localizer->refused();
+    }
     run.network = network.transport().node(i).stats();
   }
   result.wall_time_s =

@@ -11,9 +11,11 @@
 //    matched in the robots' camera images, "present" above 10% of a view's keys; the robot
 //    estimates the object's position from its pose, the bearing and the keys' scale.
 //  - Communication: found objects spread over HOBOSnet (its general info and objects found).
+//  - Localization ("Localization"): each robot first drives its tour once, before the hunt,
+//    to gather its view map (scavenge_first_run.h); in the hunt it localizes by vision Markov
+//    localization on the same images it searches (agent/visual_localizer.h). Or by odometry
+//    alone, drifting as configured.
 // The mission ends when every object is found, every robot is done, or time is up.
-// Localization is by odometry (drifting as configured); vision Markov localization is a
-// separate layer (vision/markov_localizer.h) not yet wired in here.
 
 #include <functional>
 #include <string>
@@ -22,6 +24,7 @@
 #include "hobos/agent/scavenger_agent.h"
 #include "hobos/deploy/deployment.h"
 #include "hobos/deploy/partition_metrics.h"
+#include "hobos/mission/scavenge_first_run.h"
 #include "hobos/mission/sim_fleet_network.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/net/net_stats.h"
@@ -31,6 +34,8 @@
 #include "hobos/sim/world.h"
 
 namespace hobos::mission {
+
+enum class ScavengeLocalization : std::uint8_t { kOdometry, kVision };
 
 struct ScavengeMissionConfig {
   int robots = 3;
@@ -56,6 +61,9 @@ struct ScavengeMissionConfig {
   sim::DiffDriveConfig robot;
   sim::OdometryConfig odometry;
   agent::ScavengerAgentConfig agent;
+  ScavengeLocalization localization = ScavengeLocalization::kVision;
+  FirstRunConfig first_run;  // with vision: the run that gathers the view maps
+  agent::VisualLocalizerConfig localizer;
   deploy::DeploymentConfig deployment;
   SimFleetNetworkConfig network;  // radio, link model, protocol (robots and seed set here)
   double state_period_s = 5.0;    // general info to the fleet (HOBOS paper, "State Update")
@@ -87,8 +95,15 @@ struct ScavengerRun {
   std::string done_reason;
   std::vector<agent::ObjectSighting> sightings;  // what this robot recognized itself
   std::size_t objects_known = 0;                 // by itself and from the fleet, at the end
-  std::vector<StampedPose> true_trajectory, estimated_trajectory;
-  TrajectoryError localization;  // odometry against the truth
+  std::vector<StampedPose> true_trajectory, estimated_trajectory, odometry_trajectory;
+  TrajectoryError localization;           // the robot's pose (as it localizes) against the truth
+  TrajectoryError odometry_localization;  // its odometry alone against the truth
+  // Vision localization: the first run and the view map it gave; of the hunt's images, those
+  // whose HMM location (and naive best-view location) is the right one: the location of the
+  // map view nearest the true camera pose (|dp| + 0.5 m per radian between optical axes).
+  double first_run_s = 0.0, first_run_distance_m = 0.0;
+  std::size_t map_views = 0, map_locations = 0;
+  std::size_t localized_images = 0, hmm_right = 0, naive_right = 0, fixes = 0, fixes_refused = 0;
   net::NetStats network;
 };
 

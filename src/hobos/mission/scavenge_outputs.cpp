@@ -76,12 +76,18 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   const std::string csv_text = csv.str();
   io::writeFileAtomically(dir / "objects.csv", [&](std::ostream& out) { out << csv_text; });
   nlohmann::json robots = nlohmann::json::array();
+  const bool by_vision = config.localization == ScavengeLocalization::kVision;
+  const auto share = [](std::size_t part, std::size_t whole) {
+    return whole == 0 ? nlohmann::json(nullptr) : nlohmann::json(double(part) / double(whole));
+  };
   for (const ScavengerRun& run : result.robots) {
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
+    io::writeTumTrajectory(robot_dir / "trajectory_odometry.tum",
+                           timedPoses(run.odometry_trajectory));
     robots.push_back(
         {{"name", run.name},
          {"start", {run.start.x_m, run.start.y_m, run.start.yaw_rad}},
@@ -99,9 +105,23 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
          {"objects_known_at_end", run.objects_known},
          {"images", run.images},
          {"image_time_mean_s", run.images ? run.image_time_s / double(run.images) : 0.0},
-         {"localization", "odometry"},
+         {"localization", by_vision ? "vision" : "odometry"},
          {"localization_rmse_m", run.localization.rmse_m},
          {"localization_final_m", run.localization.final_error_m},
+         {"odometry_rmse_m", run.odometry_localization.rmse_m},
+         {"odometry_final_m", run.odometry_localization.final_error_m},
+         {"vision", by_vision ? nlohmann::json{{"first_run_s", run.first_run_s},
+                                               {"first_run_distance_m", run.first_run_distance_m},
+                                               {"map_views", run.map_views},
+                                               {"map_locations", run.map_locations},
+                                               {"images_localized", run.localized_images},
+                                               {"hmm_right_location",
+                                                share(run.hmm_right, run.localized_images)},
+                                               {"naive_right_location",
+                                                share(run.naive_right, run.localized_images)},
+                                               {"fixes", run.fixes},
+                                               {"fixes_refused", run.fixes_refused}}
+                              : nlohmann::json(nullptr)},
          {"hobosnet",
           {{"frames_sent", run.network.frames_sent},
            {"bytes_sent", run.network.bytes_sent},
