@@ -20,6 +20,7 @@
 #include "hobos/mission/fleet_config.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/mission/robot_process.h"
+#include "hobos/mission/scavenge_experiment.h"
 #include "hobos/mission/scavenge_outputs.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/mission/sim_outputs.h"
@@ -36,23 +37,31 @@ namespace {
 class ProgressBar {
  public:
   explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2)) {}
-  void operator()(std::size_t done, std::size_t total) {
+  // `note`: shown after the counts (e.g. what else has been done).
+  void operator()(std::size_t done, std::size_t total, const std::string& note = "") {
     const int percent = total ? int(100 * done / total) : 100;
     if (!tty_ && percent / 10 == last_decile_ && done != total) return;
     last_decile_ = percent / 10;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const int filled = percent * 30 / 100;
-    std::fprintf(stderr, "%s%s [%.*s%*s] %3d%% %zu/%zu  %.1f s%s", tty_ ? "\r" : "", label_.c_str(),
-                 filled, "##############################", 30 - filled, "", percent, done, total,
-                 elapsed, (tty_ && done != total) ? "" : "\n");
+    std::fprintf(stderr, "%s%s [%.*s%*s] %3d%% %zu/%zu %s %.1f s%s", tty_ ? "\r" : "",
+                 label_.c_str(), filled, "##############################", 30 - filled, "", percent,
+                 done, total, note.c_str(), elapsed, (tty_ && done != total) ? "" : "\n");
     std::fflush(stderr);
+    open_line_ = tty_ && done != total;
+  }
+  // Ends the bar's line when the work stopped short of its total.
+  void finish() {
+    if (open_line_) std::fputc('\n', stderr);
+    open_line_ = false;
   }
 
  private:
   std::string label_;
   bool tty_;
   int last_decile_ = -1;
+  bool open_line_ = false;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
@@ -528,11 +537,16 @@ int runScavenge(const ScavengeOptions& o) {
   std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s localization\n",
               world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str(),
               o.localization.c_str());
-  ProgressBar bar("objects found");
-  bar(0, world.objects.size());
-  const mission::ScavengeMissionResult result = mission::runScavengeMission(
-      world, config,
-      [&](double, int found, int total) { bar(std::size_t(found), std::size_t(total)); });
+  ProgressBar first_run("first runs (robots done)"), hunt("hunt (simulated s)");
+  const mission::ScavengeMissionResult result =
+      mission::runScavengeMission(world, config, [&](const mission::ScavengeProgressInfo& p) {
+        if (p.phase == mission::ScavengePhase::kFirstRun)
+          first_run(std::size_t(p.first_runs_done), std::size_t(p.robots));
+        else
+          hunt(std::size_t(p.sim_time_s), std::size_t(config.max_time_s),
+               std::to_string(p.objects_found) + "/" + std::to_string(p.objects) + " found");
+      });
+  hunt.finish();
   mission::writeScavengeOutputs(o.out, result, config);
   for (const mission::ObjectReport& obj : result.objects)
     if (obj.found)
@@ -759,10 +773,86 @@ int runBenchAlign(const BenchAlignOptions& o) {
   return 0;
 }
 
-void addBenchCommand(CLI::App& app, BenchExploreOptions& o, BenchAlignOptions& align_options) {
+struct BenchScavengeOptions {
+  std::string world = "office";
+  std::uint64_t world_seed = 1;
+  std::vector<int> team_sizes = {1, 2, 4, 8};
+  std::vector<std::uint64_t> seeds = {1};
+  int people = 6;
+  std::string localization = "vision";
+  double max_time_s = 1800.0;
+  fs::path out = "hobos-bench-scavenge";
+};
+
+void addBenchScavengeCommand(CLI::App& bench, BenchScavengeOptions& o) {
+  CLI::App* cmd = bench.add_subcommand(
+      "scavenge",
+      "The HOBOS paper's scaling: the scavenger hunt for each team size and seed, the time "
+      "until every object is found and its speed-up against the smallest team; writes "
+      "runs.csv, table.md and each mission's outputs");
+  cmd->add_option("--world", o.world, "A world generator or a world file (.yaml) with objects")
+      ->capture_default_str();
+  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
+      ->capture_default_str();
+  cmd->add_option("--robots", o.team_sizes, "Team sizes")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--seeds", o.seeds, "Seeds of the deployment, the people and the noise")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--people", o.people, "People walking through the building")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--localization", o.localization, "vision or odometry")
+      ->check(CLI::IsMember({"vision", "odometry"}))
+      ->capture_default_str();
+  cmd->add_option("--max-time", o.max_time_s, "Time limit of a mission, simulated seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+}
+
+int runBenchScavenge(const BenchScavengeOptions& o) {
+  const sim::World world = loadWorld(o.world, o.world_seed);
+  mission::ScavengeExperimentConfig config;
+  config.team_sizes = o.team_sizes;
+  config.seeds = o.seeds;
+  config.mission.people = o.people;
+  config.mission.max_time_s = o.max_time_s;
+  config.mission.first_run.max_time_s = o.max_time_s;
+  config.mission.localization = o.localization == "odometry"
+                                    ? mission::ScavengeLocalization::kOdometry
+                                    : mission::ScavengeLocalization::kVision;
+  config.out = o.out;
+  fs::create_directories(o.out);
+  std::vector<mission::ScavengeRunSummary> done;
+  const auto runs = mission::runScavengeExperiment(
+      world, config, [&](const mission::ScavengeRunSummary& r, int count, int total) {
+        std::printf(
+            "[%d/%d] %d robot(s), seed %llu: %d/%d found%s, %.2f m off on average; %s "
+            "after %.1f s (%.0f s wall)\n",
+            count, total, r.robots, static_cast<unsigned long long>(r.seed), r.found, r.objects,
+            r.all_found_s >= 0.0 ? (" at " + std::to_string(r.all_found_s) + " s").c_str() : "",
+            r.mean_error_m, r.end_reason.c_str(), r.sim_time_s, r.wall_time_s);
+        std::fflush(stdout);
+        done.push_back(r);
+        const std::string csv = mission::scavengeRunsCsv(done);
+        io::writeFileAtomically(o.out / "runs.csv", [&](std::ostream& f) { f << csv; });
+      });
+  const std::string table = mission::scavengeTableMarkdown(runs);
+  io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
+  std::printf("\n%s\nwrote %s/runs.csv and %s/table.md\n", table.c_str(), o.out.c_str(),
+              o.out.c_str());
+  return 0;
+}
+
+void addBenchCommand(CLI::App& app, BenchExploreOptions& o, BenchAlignOptions& align_options,
+                     BenchScavengeOptions& scavenge_options) {
   CLI::App* bench = app.add_subcommand("bench", "Experiments that measure HOBOS");
   bench->require_subcommand(1);
   addBenchAlignCommand(*bench, align_options);
+  addBenchScavengeCommand(*bench, scavenge_options);
   CLI::App* cmd = bench->add_subcommand(
       "explore",
       "Paper 000's Table I: missions from random starts for each strategy and team size, "
@@ -853,7 +943,8 @@ int main(int argc, char** argv) {
   addScavengeCommand(app, scavenge_options);
   BenchExploreOptions bench_explore_options;
   BenchAlignOptions bench_align_options;
-  addBenchCommand(app, bench_explore_options, bench_align_options);
+  BenchScavengeOptions bench_scavenge_options;
+  addBenchCommand(app, bench_explore_options, bench_align_options, bench_scavenge_options);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("map")) return runMap(map_options);
@@ -863,6 +954,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("robot")) return runRobot(fleet_options);
     if (app.got_subcommand("scavenge")) return runScavenge(scavenge_options);
     if (app.got_subcommand("bench")) {
+      if (app.get_subcommand("bench")->got_subcommand("scavenge"))
+        return runBenchScavenge(bench_scavenge_options);
       if (app.get_subcommand("bench")->got_subcommand("align"))
         return runBenchAlign(bench_align_options);
       return runBenchExplore(bench_explore_options);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <random>
 
@@ -367,6 +368,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     FirstRunConfig first_run = config.first_run;  // the hunt's control rate and keys
     first_run.control_hz = config.control_hz;
     first_run.sift = config.agent.sift;
+    std::mutex progress_mutex;
+    int first_runs_done = 0;
     tbb::parallel_for(std::size_t{0}, first_runs.size(), [&](std::size_t i) {
       ScavengerRun& run = result.robots[i];
       first_runs[i] = driveFirstRun(building, nav, run.tour_world, run.start, bodies[i],
@@ -376,6 +379,11 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
       run.first_run_distance_m = first_runs[i].distance_m;
       run.map_views = std::size_t(first_runs[i].map->viewCount());
       run.map_locations = std::size_t(first_runs[i].map->locationCount());
+      const std::lock_guard lock(progress_mutex);
+      ++first_runs_done;
+      if (progress)
+        progress({ScavengePhase::kFirstRun, run.first_run_s, first_runs_done, config.robots, 0,
+                  int(world.objects.size())});
     });
   }
 
@@ -425,6 +433,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
   const sim::Rate image_rate = clock.rate(config.image_hz);
   const sim::Rate people_rate = clock.rate(config.people_update_hz);
   const sim::Rate state_rate = clock.rate(1.0 / config.state_period_s);
+  const sim::Rate second_rate = clock.rate(1.0);
   const double dt = clock.step_s();
   const std::size_t n = robots.size();
   network.transport().tick(clock.now_s());
@@ -491,7 +500,9 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
         report.estimated_world = s.position_world;
         report.error_m = (s.position_world.head<2>() - report.true_world.head<2>()).norm();
         ++found;
-        if (progress) progress(now, found, int(result.objects.size()));
+        if (progress)
+          progress({ScavengePhase::kHunt, now, config.robots, config.robots, found,
+                    int(result.objects.size())});
       }
       all_done = all_done && (r.agent->done() || run.collided);
       const sim::StepResult step = r.body.step(dt, command, caster);
@@ -507,6 +518,9 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
             now);
       }
     network.transport().tick(now);
+    if (progress && second_rate.due(clock.tick()))
+      progress({ScavengePhase::kHunt, now, config.robots, config.robots, found,
+                int(result.objects.size())});
     clock.advance();
     // The end: every object reported, and (over HOBOSnet) known to every robot.
     if (found == int(result.objects.size()) && result.all_found_s < 0.0) result.all_found_s = now;

@@ -121,7 +121,16 @@ struct ScavengeMissionResult {
   int people = 0;
 };
 
-using ScavengeProgress = std::function<void(double sim_time_s, int objects_found, int objects)>;
+// Progress: after each robot's first run, then every simulated second of the hunt and at each
+// object found.
+enum class ScavengePhase : std::uint8_t { kFirstRun, kHunt };
+struct ScavengeProgressInfo {
+  ScavengePhase phase = ScavengePhase::kHunt;
+  double sim_time_s = 0.0;  // of the hunt, or of the first run just finished
+  int first_runs_done = 0, robots = 0;
+  int objects_found = 0, objects = 0;
+};
+using ScavengeProgress = std::function<void(const ScavengeProgressInfo&)>;
 
 // Throws InputError when the world or config does not allow the mission (no objects, too few
 // robot starts, a start in collision, an invalid config).
