@@ -563,6 +563,13 @@ int runScavenge(const ScavengeOptions& o) {
           100.0 * double(run.hmm_right) / double(run.localized_images), run.localized_images,
           100.0 * double(run.naive_right) / double(run.localized_images), run.localization.rmse_m,
           run.odometry_localization.rmse_m);
+    if (run.images > 0) {
+      const double n = double(run.images);
+      std::printf("%s: %zu images, %.3f s each (SIFT %.3f, localization %.3f, recognition %.3f)\n",
+                  run.name.c_str(), run.images, run.image_times.total_s / n,
+                  run.image_times.sift_s / n, run.image_times.localization_s / n,
+                  run.image_times.recognition_s / n);
+    }
     std::printf("%s: region of %.0f m2, %zu/%zu stops, %.1f m driven, %zu repairs%s\n",
                 run.name.c_str(), run.region_squares * config.plan_square_m * config.plan_square_m,
                 run.stops_reached, run.tour_world.size(), run.distance_m, run.replans,

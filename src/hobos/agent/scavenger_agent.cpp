@@ -77,9 +77,15 @@ std::optional<Vec3d> ScavengerAgent::locate(const vision::ImageFeatures& scene, 
 void ScavengerAgent::onImage(double time_s, const vision::GreyImage& image,
                              const PinholeIntrinsics& intrinsics) {
   if (done()) return;
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
+  };
+  const auto start = Clock::now();
   const vision::ImageFeatures scene = vision::extractSiftFeatures(image, config_.sift);
+  const auto extracted = Clock::now();
   if (localizer_) last_localization_ = localizer_->onImage(scene, odometry_);
+  const auto localized = Clock::now();
   if (!scene.empty()) {
     const std::vector<vision::ObjectRecognition> results =
         vision::recognizeObjects(catalog_->database, scene, config_.recognition);
@@ -104,7 +110,11 @@ void ScavengerAgent::onImage(double time_s, const vision::GreyImage& image,
     }
   }
   ++images_;
-  image_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto end = Clock::now();
+  times_.total_s += seconds(start, end);
+  times_.sift_s += seconds(start, extracted);
+  times_.localization_s += seconds(extracted, localized);
+  times_.recognition_s += seconds(localized, end);
 }
 
 void ScavengerAgent::onFoundByFleet(int object) {

@@ -82,7 +82,11 @@ class ScavengerAgent {
   [[nodiscard]] const std::vector<ObjectSighting>& sightings() const { return sightings_; }
   [[nodiscard]] const StopNavigator& navigator() const { return navigator_; }
   [[nodiscard]] std::size_t imagesProcessed() const { return images_; }
-  [[nodiscard]] double imageTimeTotalS() const { return image_time_s_; }
+  // Wall time spent on the images, in total and by stage.
+  struct ImageTimes {
+    double total_s = 0.0, sift_s = 0.0, localization_s = 0.0, recognition_s = 0.0;
+  };
+  [[nodiscard]] const ImageTimes& imageTimes() const { return times_; }
 
  private:
   // Where the object of view `view` is, from the keys matched in the scene.
@@ -104,7 +108,7 @@ class ScavengerAgent {
   std::vector<ObjectSighting> sightings_, outbox_;
   std::string done_reason_;
   std::size_t images_ = 0;
-  double image_time_s_ = 0.0;
+  ImageTimes times_;
 };
 
 }  // namespace hobos::agent

@@ -549,7 +549,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     run.replans = a.navigator().replans();
     run.cells_sensed = a.navigator().cellsSensed();
     run.images = a.imagesProcessed();
-    run.image_time_s = a.imageTimeTotalS();
+    run.image_times = a.imageTimes();
     run.done_reason = a.doneReason();
     run.objects_known = network.transport().node(i).objects().size();
     run.localization = trajectoryError(run.true_trajectory, run.estimated_trajectory);

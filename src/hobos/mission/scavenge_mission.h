@@ -89,7 +89,7 @@ struct ScavengerRun {
   std::vector<Eigen::Vector2d> tour_world;
   std::size_t stops_reached = 0, stops_skipped = 0, replans = 0, cells_sensed = 0;
   std::size_t images = 0;
-  double image_time_s = 0.0;  // wall time of SIFT and recognition, all images
+  agent::ScavengerAgent::ImageTimes image_times;  // wall time: SIFT, localization, recognition
   double distance_m = 0.0;
   bool collided = false;
   std::string done_reason;

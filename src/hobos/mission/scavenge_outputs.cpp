@@ -81,6 +81,9 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
     return whole == 0 ? nlohmann::json(nullptr) : nlohmann::json(double(part) / double(whole));
   };
   for (const ScavengerRun& run : result.robots) {
+    const auto mean = [&](double total_s) {
+      return run.images ? total_s / double(run.images) : 0.0;
+    };
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
@@ -104,7 +107,11 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
          {"objects_recognized", run.sightings.size()},
          {"objects_known_at_end", run.objects_known},
          {"images", run.images},
-         {"image_time_mean_s", run.images ? run.image_time_s / double(run.images) : 0.0},
+         {"image_time_mean_s",
+          {{"total", mean(run.image_times.total_s)},
+           {"sift", mean(run.image_times.sift_s)},
+           {"localization", mean(run.image_times.localization_s)},
+           {"recognition", mean(run.image_times.recognition_s)}}},
          {"localization", by_vision ? "vision" : "odometry"},
          {"localization_rmse_m", run.localization.rmse_m},
          {"localization_final_m", run.localization.final_error_m},
