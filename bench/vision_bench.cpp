@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "hobos/core/error.h"
+#include "hobos/io/image_file.h"
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_reader.h"
 #include "hobos/sim/analytic_scene.h"
@@ -47,7 +48,6 @@
 #include "hobos/sim/world_generators.h"
 #include "hobos/vision/feature_matching.h"
 #include "hobos/vision/grey_image.h"
-#include "hobos/vision/image_file.h"
 #include "hobos/vision/location_graph.h"
 #include "hobos/vision/location_partition.h"
 #include "hobos/vision/markov_localizer.h"
@@ -77,7 +77,7 @@ std::vector<Frame> readFrames(const std::filesystem::path& dir, int first, int l
     const auto image = framePath(dir, n, "color.jpg");
     if (!std::filesystem::exists(image)) continue;  // 7-Scenes subset: even frames past 300
     frames.push_back(
-        {n, readGreyImageFile(image), io::readPoseMatrixFile(framePath(dir, n, "pose.txt"))});
+        {n, io::readGreyImageFile(image), io::readPoseMatrixFile(framePath(dir, n, "pose.txt"))});
   }
   return frames;
 }

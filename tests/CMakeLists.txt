@@ -10,8 +10,10 @@ foreach(layer core tsdf manifold align query plan deploy vision explore agent io
       target_link_libraries(test_${layer} PRIVATE hobos::net_transport GTest::gtest_main)
     elseif(layer STREQUAL "deploy")  # deploy uses only core: its tests link only it
       target_link_libraries(test_${layer} PRIVATE hobos::deploy GTest::gtest_main)
-    elseif(layer STREQUAL "vision")  # vision uses only core and OpenCV; sim renders test objects
-      target_link_libraries(test_${layer} PRIVATE hobos::vision hobos::sim GTest::gtest_main)
+    elseif(layer STREQUAL "vision")  # vision uses only core and OpenCV; sim renders test
+      # objects and io reads the real images
+      target_link_libraries(test_${layer} PRIVATE hobos::vision hobos::sim hobos::io
+                                                  GTest::gtest_main)
     else()
       target_link_libraries(test_${layer} PRIVATE hobos::mission GTest::gtest_main)
     endif()

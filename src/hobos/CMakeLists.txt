@@ -42,6 +42,8 @@ hobos_warnings(hobos_net_transport)
 # The agent carries its messages over HOBOSnet (agent/fleet_link.h).
 hobos_add_layer(agent DEPS hobos::explore hobos::align hobos::net hobos::vision)
 hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
-hobos_add_layer(io DEPS hobos::manifold hobos::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+# io reads and writes the files of the layers below it, the vision layer's images among them
+# (io/image_file.h, io/object_database_file.h).
+hobos_add_layer(io DEPS hobos::manifold hobos::sim hobos::vision ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)
 hobos_add_layer(mission DEPS hobos::io hobos::sim hobos::agent hobos::deploy hobos::net_transport PRIVATE yaml-cpp)

@@ -132,5 +132,21 @@ TEST_F(MapServerFileTest, BrokenFilesAreRefused) {
   expectRefused(yaml, "map.pgm:3");
 }
 
+// Empty floor plans: an empty YAML, one of comments only, an empty PGM and one of no pixels.
+TEST_F(MapServerFileTest, EmptyFilesAreRefused) {
+  const fs::path yaml = dir_ / "plan.yaml";
+  writeText(yaml, "");
+  expectRefused(yaml, "plan.yaml:1: expected a map of keys");
+  writeText(yaml, "# nothing here\n");
+  expectRefused(yaml, "plan.yaml:1: expected a map of keys");
+  writeText(yaml,
+            "image: plan.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  writeText(dir_ / "plan.pgm", "");
+  expectRefused(yaml, "plan.pgm:1: unexpected end of the PGM header");
+  writeText(dir_ / "plan.pgm", "P5\n0 0\n255\n");
+  expectRefused(yaml, "plan.pgm:2: bad PGM width '0'");
+}
+
 }  // namespace
 }  // namespace hobos::io

@@ -9,12 +9,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hobos/core/error.h"
+#include "hobos/io/image_file.h"
+#include "hobos/io/object_database_file.h"
 #include "hobos/sim/analytic_scene.h"
 #include "hobos/sim/color_camera.h"
 #include "hobos/sim/mesh_shapes.h"
 #include "hobos/sim/procedural_texture.h"
 #include "hobos/sim/ray_caster.h"
-#include "hobos/vision/image_file.h"
 #include "hobos/vision/object_recognition.h"
 #include "vision_test_data.h"
 
@@ -44,38 +45,28 @@ TEST(ObjectRecognitionTest, FindsTheBoxInItsSceneAndNotInUnrelatedImages) {
                      featureImage("graf1.png"), featureImage("graf3.png"),
                      featureImage("aero1.jpg"), featureImage("aero3.jpg"),
                      featureImage("leuvenA.jpg"), featureImage("leuvenB.jpg"));
-  const GreyImage box = readGreyImageFile(featureImage("box.png"));
+  const GreyImage box = io::readGreyImageFile(featureImage("box.png"));
   ObjectDatabase database;
   for (const double scale : {1.0, 0.7, 0.5})
     database.addView("box", "box.png at " + std::to_string(scale),
                      extractSiftFeatures(scaled(box, scale)));
   const auto in_scene = recognizeObjects(
-      database, extractSiftFeatures(readGreyImageFile(featureImage("box_in_scene.png"))));
+      database, extractSiftFeatures(io::readGreyImageFile(featureImage("box_in_scene.png"))));
   ASSERT_EQ(in_scene.size(), 1u);
   EXPECT_EQ(in_scene[0].object, "box");
   EXPECT_TRUE(in_scene[0].present);
   EXPECT_GT(in_scene[0].best_matched_fraction, 0.15);
   for (const char* unrelated :
        {"graf1.png", "graf3.png", "aero1.jpg", "aero3.jpg", "leuvenA.jpg", "leuvenB.jpg"}) {
-    const auto result =
-        recognizeObjects(database, extractSiftFeatures(readGreyImageFile(featureImage(unrelated))));
+    const auto result = recognizeObjects(
+        database, extractSiftFeatures(io::readGreyImageFile(featureImage(unrelated))));
     EXPECT_FALSE(result[0].present) << unrelated;
     EXPECT_LT(result[0].best_matched_fraction, 0.07) << unrelated;
   }
 }
 
-TEST(ObjectRecognitionTest, UnreadableFilesAndKeylessViewsAreRefused) {
-  const std::filesystem::path missing =
-      std::filesystem::temp_directory_path() / "hobos_missing_object_view.png";
-  const std::vector<ObjectViewFile> files{{"mug", missing}};
-  try {
-    (void)loadObjectDatabase(files);
-    FAIL() << "an object database with a missing file was loaded";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("hobos_missing_object_view.png"), std::string::npos)
-        << e.what();
-  }
-  EXPECT_THROW((void)loadObjectDatabase({}), InputError);
+// Unreadable view files: tests/io/test_image_files.cpp.
+TEST(ObjectRecognitionTest, KeylessViewsAndScenesAreRefused) {
   ObjectDatabase database;
   try {
     database.addView("mug", "blank.png", extractSiftFeatures(GreyImage(200, 200, 90)));
@@ -89,8 +80,8 @@ TEST(ObjectRecognitionTest, UnreadableFilesAndKeylessViewsAreRefused) {
 
 TEST(ObjectRecognitionTest, LoadsADatabaseFromFiles) {
   HOBOS_SKIP_WITHOUT(featureImage("box.png"));
-  const std::vector<ObjectViewFile> files{{"box", featureImage("box.png")}};
-  const ObjectDatabase database = loadObjectDatabase(files);
+  const std::vector<io::ObjectViewFile> files{{"box", featureImage("box.png")}};
+  const ObjectDatabase database = io::loadObjectDatabase(files);
   ASSERT_EQ(database.views().size(), 1u);
   EXPECT_GT(database.views()[0].features.size(), 300u);
   // The object's own image matches all its keys; a blank scene matches none.

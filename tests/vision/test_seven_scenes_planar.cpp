@@ -25,9 +25,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "hobos/io/image_file.h"
 #include "hobos/vision/camera_levelling.h"
 #include "hobos/vision/feature_matching.h"
-#include "hobos/vision/image_file.h"
 #include "hobos/vision/planar_essential.h"
 #include "hobos/vision/view_offset.h"
 #include "vision_test_data.h"
@@ -74,9 +74,9 @@ TEST(SevenScenesPlanarTest, LevelledPairsGiveTheRecordedPlanarMotion) {
     ASSERT_TRUE(testing::readSevenScenesPose(a, &T_world_first));
     ASSERT_TRUE(testing::readSevenScenesPose(b, &T_world_second));
     const ImageFeatures first =
-        extractSiftFeatures(readGreyImageFile(sevenScenesFrame(a, "color.jpg")));
+        extractSiftFeatures(io::readGreyImageFile(sevenScenesFrame(a, "color.jpg")));
     const ImageFeatures second =
-        extractSiftFeatures(readGreyImageFile(sevenScenesFrame(b, "color.jpg")));
+        extractSiftFeatures(io::readGreyImageFile(sevenScenesFrame(b, "color.jpg")));
     const std::vector<NormalizedCorrespondence> raw = viewCorrespondences(first, second, K);
     ASSERT_GE(raw.size(), 30u) << a << "-" << b;
 

@@ -4,15 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <random>
 #include <set>
 
 #include "hobos/core/error.h"
+#include "hobos/io/image_file.h"
 #include "hobos/vision/feature_matching.h"
 #include "hobos/vision/grey_image.h"
-#include "hobos/vision/image_file.h"
 #include "hobos/vision/sift_features.h"
 #include "vision_test_data.h"
 
@@ -133,23 +132,6 @@ TEST(SiftFeaturesTest, DescriptorsAreTheFullSift128AndMaxFeaturesCaps) {
   EXPECT_GT(matchFeatures(all, all).size(), 0.9 * double(all.size()));
 }
 
-TEST(ImageFileTest, UnreadableFilesAreNamed) {
-  const std::filesystem::path missing =
-      std::filesystem::temp_directory_path() / "hobos_no_such.png";
-  try {
-    (void)readGreyImageFile(missing);
-    FAIL() << "a missing file was read";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("hobos_no_such.png"), std::string::npos) << e.what();
-  }
-  const std::filesystem::path text =
-      std::filesystem::temp_directory_path() / "hobos_vision_not_an_image.png";
-  std::ofstream(text) << "this is not a PNG\n";
-  EXPECT_THROW((void)readGreyImageFile(text), InputError);
-  std::filesystem::remove(text);
-  EXPECT_THROW((void)readGreyImageFile(std::filesystem::temp_directory_path()), InputError);
-}
-
 // graf1 -> graf3 (Oxford graffiti, a 40-degree viewpoint change) with its ground-truth
 // homography: nearly all ratio-test matches land within a few pixels of where H sends them.
 TEST(FeatureMatchingTest, RealMatchesAgreeWithTheGroundTruthHomography) {
@@ -160,8 +142,8 @@ TEST(FeatureMatchingTest, RealMatchesAgreeWithTheGroundTruthHomography) {
   cv::Mat H;
   storage["H13"] >> H;
   ASSERT_EQ(H.rows, 3);
-  const ImageFeatures first = extractSiftFeatures(readGreyImageFile(featureImage("graf1.png")));
-  const ImageFeatures third = extractSiftFeatures(readGreyImageFile(featureImage("graf3.png")));
+  const ImageFeatures first = extractSiftFeatures(io::readGreyImageFile(featureImage("graf1.png")));
+  const ImageFeatures third = extractSiftFeatures(io::readGreyImageFile(featureImage("graf3.png")));
   const auto matches = matchFeatures(first, third);
   ASSERT_GT(matches.size(), 100u);
   int within_5px = 0, within_10px = 0;

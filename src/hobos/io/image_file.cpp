@@ -18,6 +18,26 @@ void writePng(const std::filesystem::path& path, const cv::Mat& image) {
 
 }  // namespace
 
+vision::GreyImage readGreyImageFile(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError("image file " + file.string() + ": not found or not a regular file");
+  cv::Mat grey;
+  try {
+    grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    throw InputError("image file " + file.string() + ": cannot be decoded (" + e.what() + ")");
+  }
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw InputError("image file " + file.string() + ": unreadable or not an image");
+  vision::GreyImage image(grey.cols, grey.rows);
+  for (int v = 0; v < grey.rows; ++v) {
+    const std::uint8_t* row = grey.ptr<std::uint8_t>(v);
+    std::copy(row, row + grey.cols, image.pixels.begin() + std::ptrdiff_t(v) * grey.cols);
+  }
+  return image;
+}
+
 void writeDepthPngMm(const std::filesystem::path& path, const DepthImage& depth) {
   cv::Mat mm(depth.height_px, depth.width_px, CV_16UC1);
   for (int v = 0; v < depth.height_px; ++v)

@@ -1,12 +1,18 @@
 #pragma once
-// Sensor images as PNG files a person can open.
+// Image files: sensor images written as PNG files a person can open, and images read as grey
+// for the vision layer (object database views, dataset frames), which takes images as data.
 
 #include <filesystem>
 
 #include "hobos/core/camera.h"
 #include "hobos/sim/color_camera.h"
+#include "hobos/vision/grey_image.h"
 
 namespace hobos::io {
+
+// Any format OpenCV's imgcodecs reads (PNG, JPEG, PGM, ...), colour converted to grey. Throws
+// InputError naming the file if it is missing, unreadable or not an image.
+[[nodiscard]] vision::GreyImage readGreyImageFile(const std::filesystem::path& file);
 
 // 16-bit PNG in millimetres (the 7-Scenes convention; 0 = no measurement).
 void writeDepthPngMm(const std::filesystem::path& path, const DepthImage& depth);
