@@ -11,6 +11,7 @@
 
 #include "hobos/core/error.h"
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/map_server_file.h"
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/io/world_file.h"
@@ -475,6 +476,7 @@ struct ScavengeOptions {
   int people = 6;
   double max_time_s = 900.0;
   std::string radio = "ideal";
+  fs::path floor_plan;
   fs::path out = "hobos-scavenge";
 };
 
@@ -505,12 +507,20 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
   cmd->add_option("--radio", o.radio, "How HOBOSnet's frames travel: ideal or range")
       ->check(CLI::IsMember({"ideal", "range"}))
       ->capture_default_str();
+  cmd->add_option("--floor-plan", o.floor_plan,
+                  "The floor plan the robots receive instead of the world's slice: a map_server "
+                  "YAML (and its PGM) in the world frame, origin yaw 0; unknown cells are free "
+                  "for D* Lite but not searched");
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
 int runScavenge(const ScavengeOptions& o) {
-  const sim::World world = loadWorld(o.world, o.world_seed);
   mission::ScavengeMissionConfig config;
+  if (!o.floor_plan.empty()) {
+    config.floor_plan = io::readMapServer(o.floor_plan);
+    config.floor_plan_name = o.floor_plan.string();
+  }
+  const sim::World world = loadWorld(o.world, o.world_seed);
   config.robots = o.robots;
   config.seed = o.seed;
   config.people = o.people;
@@ -519,6 +529,10 @@ int runScavenge(const ScavengeOptions& o) {
       o.radio == "range" ? mission::RadioMode::kRange : mission::RadioMode::kIdeal;
   std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio\n",
               world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str());
+  if (config.floor_plan)
+    std::printf("floor plan %s: %d x %d cells of %g m\n", config.floor_plan_name.c_str(),
+                config.floor_plan->width, config.floor_plan->height,
+                config.floor_plan->resolution_m);
   ProgressBar bar("objects found");
   bar(0, world.objects.size());
   const mission::ScavengeMissionResult result = mission::runScavengeMission(

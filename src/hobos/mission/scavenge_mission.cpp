@@ -11,6 +11,7 @@
 #include "hobos/core/error.h"
 #include "hobos/deploy/coverage_tour.h"
 #include "hobos/io/world_file.h"
+#include "hobos/mission/scavenge_floor_plan.h"
 #include "hobos/sim/moving_people.h"
 #include "hobos/sim/occupancy_slice.h"
 #include "hobos/sim/procedural_texture.h"
@@ -274,27 +275,22 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
   ScavengeMissionResult result;
   result.world = world.name;
 
-  // The floor plan the robots receive (the building without the objects and people).
-  const sim::OccupancySlice plan_slice = sim::occupancySlice(
-      world.mesh, slice_box, config.plan_square_m, config.slice_min_m, config.slice_max_m);
-  deploy::FloorPlan plan(plan_slice.width, plan_slice.height);
-  for (int y = 0; y < plan_slice.height; ++y)
-    for (int x = 0; x < plan_slice.width; ++x) plan.setFree(x, y, !plan_slice.isBlocked(x, y));
+  // The floor plan the robots receive (the building without the objects and people, or the
+  // plan given): deployment squares and D* Lite's grid.
+  const ScavengeFloorPlan floor_plan = scavengeFloorPlan(world, slice_box, config);
+  const deploy::FloorPlan& plan = floor_plan.squares;
   deploy::DeploymentConfig deployment = config.deployment;
   deployment.seed = config.seed;
   const deploy::Deployment d = deploy::deployAgents(plan, config.robots, deployment);
   result.floor_plan = d.region;
   result.regions = d.equalized;
   result.deployment = deploy::measurePartition(d.region, d.equalized);
-  result.plan_origin_x_m = plan_slice.origin_x_m;
-  result.plan_origin_y_m = plan_slice.origin_y_m;
+  result.plan_origin_x_m = floor_plan.squares_origin_x_m;
+  result.plan_origin_y_m = floor_plan.squares_origin_y_m;
+  const plan::GridMap& nav = floor_plan.nav;
+  // The people walk the real building, whatever plan the robots have.
   const sim::OccupancySlice nav_slice = sim::occupancySlice(
       world.mesh, slice_box, config.nav_cell_m, config.slice_min_m, config.slice_max_m);
-  plan::GridMap nav(nav_slice.width, nav_slice.height);
-  nav.setGeometry(config.nav_cell_m, nav_slice.origin_x_m, nav_slice.origin_y_m);
-  for (int y = 0; y < nav_slice.height; ++y)
-    for (int x = 0; x < nav_slice.width; ++x)
-      if (nav_slice.isBlocked(x, y)) nav.set({x, y}, plan::CellState::kOccupied);
 
   const auto catalog = std::make_shared<const agent::ObjectCatalog>(
       buildCatalog(world, seen, labels, config, floor_z));
@@ -302,8 +298,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
   for (int i = 0; i < config.robots; ++i)
     start_xy.push_back(world.robot_starts[std::size_t(i)].position_world.head<2>());
   const std::vector<int> region_of =
-      assignRegions(d.region, d.equalized, start_xy, config.plan_square_m, plan_slice.origin_x_m,
-                    plan_slice.origin_y_m);
+      assignRegions(d.region, d.equalized, start_xy, config.plan_square_m,
+                    floor_plan.squares_origin_x_m, floor_plan.squares_origin_y_m);
 
   struct Robot {
     sim::DiffDriveRobot body;
@@ -330,7 +326,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     run.region_squares = areas[std::size_t(run.region)];
     for (const int stop :
          deploy::coverageTour(d.region, d.equalized, run.region, config.tour_stride))
-      run.tour_world.push_back(plan_slice.center(d.region.xOf(stop), d.region.yOf(stop)));
+      run.tour_world.push_back(floor_plan.squareCenter(d.region.xOf(stop), d.region.yOf(stop)));
     sim::DiffDriveConfig body = config.robot;
     body.floor_z_m = s.position_world.z();
     std::vector<sim::ProximitySensor> infrared;

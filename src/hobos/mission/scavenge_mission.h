@@ -16,12 +16,14 @@
 // separate layer (vision/markov_localizer.h) not yet wired in here.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hobos/agent/scavenger_agent.h"
 #include "hobos/deploy/deployment.h"
 #include "hobos/deploy/partition_metrics.h"
+#include "hobos/io/map_server_file.h"
 #include "hobos/mission/sim_fleet_network.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/net/net_stats.h"
@@ -43,6 +45,11 @@ struct ScavengeMissionConfig {
   double plan_square_m = 0.25;
   double nav_cell_m = 0.1;
   double slice_min_m = 0.05, slice_max_m = 1.2;
+  // The floor plan the robots receive instead of the world's slice: a map_server map in the
+  // world frame (mission/scavenge_floor_plan.h), named in messages by floor_plan_name. The
+  // simulator still simulates the world's own geometry.
+  std::optional<io::MapServerMap> floor_plan;
+  std::string floor_plan_name = "(given)";
   int tour_stride = 8;  // deployment squares between two stops of a tour (2 m)
   int people = 6;       // walking between random points of the free floor
   double people_speed_mps = 0.8;
@@ -109,7 +116,8 @@ struct ScavengeMissionResult {
 using ScavengeProgress = std::function<void(double sim_time_s, int objects_found, int objects)>;
 
 // Throws InputError when the world or config does not allow the mission (no objects, too few
-// robot starts, a start in collision, an invalid config).
+// robot starts, a start in collision, an invalid config, a floor plan that does not fit:
+// scavengeFloorPlan in mission/scavenge_floor_plan.h).
 [[nodiscard]] ScavengeMissionResult runScavengeMission(const sim::World& world,
                                                        const ScavengeMissionConfig& config,
                                                        const ScavengeProgress& progress = {});

@@ -111,7 +111,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   std::size_t found = 0;
   for (const ObjectReport& o : result.objects) found += o.found;
   const deploy::PartitionMetrics& m = result.deployment;
-  const nlohmann::json metrics = {
+  nlohmann::json metrics = {
       {"world", result.world},
       {"robots", robots},
       {"objects", objects},
@@ -132,6 +132,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
   };
+  if (config.floor_plan) metrics["floor_plan"] = config.floor_plan_name;  // else the world's slice
   io::writeFileAtomically(dir / "metrics.json",
                           [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
   // The plan the robots were given, as map_server reads it.
