@@ -134,6 +134,18 @@ TEST(ScavengeFloorPlan, AFinerMapIsResampled) {
   EXPECT_TRUE(plan.nav.traversable({0, 3}));
   EXPECT_EQ(plan.nav.state({5, 0}), plan::CellState::kFree);
   EXPECT_EQ(plan.nav.cellAt(1.01, 2.01)->x, 0);
+
+  // A coarser map (0.5 m cells): each square lies in one cell and takes its state.
+  io::MapServerMap coarse;
+  coarse.width = 3;
+  coarse.height = 1;
+  coarse.resolution_m = 0.5;
+  coarse.cells = {io::kMapFree, io::kMapOccupied, io::kMapUnknown};
+  const ScavengeFloorPlan thick = mapServerFloorPlan(coarse, 0.25, 0.1, "coarse.yaml");
+  EXPECT_EQ(thick.squares.toRows(), (std::vector<std::string>{"..####", "..####"}));
+  EXPECT_EQ(thick.nav.state({4, 2}), plan::CellState::kFree);
+  EXPECT_EQ(thick.nav.state({5, 2}), plan::CellState::kOccupied);
+  EXPECT_EQ(thick.nav.state({10, 2}), plan::CellState::kUnknown);
 }
 
 std::string refusal(const sim::World& world, const ScavengeMissionConfig& config) {
