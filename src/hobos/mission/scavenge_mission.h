@@ -18,12 +18,14 @@
 // The mission ends when every object is found, every robot is done, or time is up.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hobos/agent/scavenger_agent.h"
 #include "hobos/deploy/deployment.h"
 #include "hobos/deploy/partition_metrics.h"
+#include "hobos/io/map_server_file.h"
 #include "hobos/mission/scavenge_first_run.h"
 #include "hobos/mission/sim_fleet_network.h"
 #include "hobos/mission/sim_mission.h"
@@ -48,6 +50,11 @@ struct ScavengeMissionConfig {
   double plan_square_m = 0.25;
   double nav_cell_m = 0.1;
   double slice_min_m = 0.05, slice_max_m = 1.2;
+  // The floor plan the robots receive instead of the world's slice: a map_server map in the
+  // world frame (mission/scavenge_floor_plan.h), named in messages by floor_plan_name. The
+  // simulator still simulates the world's own geometry.
+  std::optional<io::MapServerMap> floor_plan;
+  std::string floor_plan_name = "(given)";
   int tour_stride = 8;  // deployment squares between two stops of a tour (2 m)
   int people = 6;       // walking between random points of the free floor
   double people_speed_mps = 0.8;
@@ -133,7 +140,8 @@ struct ScavengeProgressInfo {
 using ScavengeProgress = std::function<void(const ScavengeProgressInfo&)>;
 
 // Throws InputError when the world or config does not allow the mission (no objects, too few
-// robot starts, a start in collision, an invalid config).
+// robot starts, a start in collision, an invalid config, a floor plan that does not fit:
+// scavengeFloorPlan in mission/scavenge_floor_plan.h).
 [[nodiscard]] ScavengeMissionResult runScavengeMission(const sim::World& world,
                                                        const ScavengeMissionConfig& config,
                                                        const ScavengeProgress& progress = {});

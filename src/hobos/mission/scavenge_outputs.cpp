@@ -138,7 +138,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   std::size_t found = 0;
   for (const ObjectReport& o : result.objects) found += o.found;
   const deploy::PartitionMetrics& m = result.deployment;
-  const nlohmann::json metrics = {
+  nlohmann::json metrics = {
       {"world", result.world},
       {"robots", robots},
       {"objects", objects},
@@ -159,6 +159,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
   };
+  if (config.floor_plan) metrics["floor_plan"] = config.floor_plan_name;  // else the world's slice
   io::writeFileAtomically(dir / "metrics.json",
                           [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
   // The plan the robots were given, as map_server reads it.
