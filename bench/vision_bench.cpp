@@ -26,6 +26,9 @@
 // Prints one markdown table row per (min-fraction, occlusion): locations, accuracy of the naive
 // match and of the HMM over all queries and over occluded queries, by both judges, and the
 // HMM's mean lag: truth minus estimate in location indices (mapping order; > 0: behind).
+// --index: also the view map index (vision/view_map_index.h) against matching every view, on
+// the unoccluded queries at the first min-fraction: time per query, the matches it misses or
+// adds, the best view and the HMM's accuracy by each.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -53,6 +56,7 @@
 #include "hobos/vision/markov_localizer.h"
 #include "hobos/vision/sift_features.h"
 #include "hobos/vision/view_correspondences.h"
+#include "hobos/vision/view_map_index.h"
 
 namespace {
 
@@ -241,7 +245,7 @@ int main(int argc, char** argv) {
   int map_first = 0, map_last = 299, map_stride = 2, query_first = 630, query_last = 998;
   int max_features = 400, occlusion_every = 20, occlusion_length = 6;
   double occlusion_width = 0.5, likelihood_floor = 0.0;
-  bool link_overlaps = false;
+  bool link_overlaps = false, index = false;
   std::string source_name = "7scenes";
   double sim_step_m = 0.5, sim_offset_m = 0.3, sim_phase = 0.25;
   std::uint64_t sim_seed = 1;
@@ -267,6 +271,7 @@ int main(int argc, char** argv) {
   app.add_option("--occlusion-width", occlusion_width, "band width, fraction of the image");
   app.add_option("--likelihood-floor", likelihood_floor, "0: the paper's Eq. (2)");
   app.add_flag("--link-overlaps", link_overlaps, "also link locations whose views match");
+  app.add_flag("--index", index, "compare the view map index with matching every view");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -429,6 +434,55 @@ int main(int argc, char** argv) {
                     cell(naive_pose).c_str(), cell(hmm_pose).c_str(),
                     hmm_lag_sum / double(queries.size()));
       }
+    }
+    if (index) {
+      LocationPartitionConfig partition;
+      partition.min_matched_fraction = fractions.front();
+      const std::vector<int> location_of_view = partitionIntoLocations(consecutive, partition);
+      const int location_count = location_of_view.back() + 1;
+      std::vector<MapView> map_views;
+      for (const ImageFeatures& v : views) map_views.push_back({v, std::nullopt});
+      const ViewMap map(std::move(map_views), location_of_view,
+                        LocationGraph::chain(location_count));
+      const auto t_build = std::chrono::steady_clock::now();
+      const ViewMapIndex view_index(map);
+      const double build_s = seconds(t_build);
+      MarkovLocalizer brute_hmm(map.graph().transitionMatrix()),
+          index_hmm(map.graph().transitionMatrix());
+      std::vector<double> brute_s, index_s;
+      double brute_total = 0.0, missed = 0.0, added = 0.0;
+      Accuracy brute_right, index_right, same_best;
+      for (std::size_t q = 0; q < queries.size(); ++q) {
+        const ImageFeatures features = extractSiftFeatures(queries[q].image, sift);
+        auto t0 = std::chrono::steady_clock::now();
+        const ViewMapCorrespondences exact = matchAgainstViewMap(map, features);
+        brute_s.push_back(seconds(t0));
+        t0 = std::chrono::steady_clock::now();
+        const ViewMapCorrespondences fast = view_index.match(features);
+        index_s.push_back(seconds(t0));
+        for (std::size_t v = 0; v < views.size(); ++v) {
+          brute_total += exact.view_matches[v];
+          missed += std::max(0, exact.view_matches[v] - fast.view_matches[v]);
+          added += std::max(0, fast.view_matches[v] - exact.view_matches[v]);
+        }
+        same_best.add(fast.best_view == exact.best_view);
+        const int truth = location_of_view[std::size_t(nearest_pose_view[q])];
+        brute_right.add(brute_hmm.update(exact.location_matches).location == truth);
+        index_right.add(index_hmm.update(fast.location_matches).location == truth);
+      }
+      const auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+        return v[v.size() / 2];
+      };
+      std::printf(
+          "\nview map index (%d views, %d locations at %.2f; built in %.2f s): per query "
+          "%.4f s against %.4f s matching every view (median, %.1fx faster); matches missed "
+          "%.1f%%, added %.1f%%; same best view %.1f%%; HMM right (pose judge) %.1f%% by the "
+          "index, %.1f%% by every view\n",
+          map.viewCount(), location_count, fractions.front(), build_s, median(index_s),
+          median(brute_s), median(brute_s) / median(index_s), 100.0 * missed / brute_total,
+          100.0 * added / brute_total, same_best.percent(), index_right.percent(),
+          brute_right.percent());
     }
     std::vector<double> distances = nearest_distance;
     std::sort(distances.begin(), distances.end());

@@ -93,8 +93,7 @@ void ScavengerAgent::onImage(double time_s, const vision::GreyImage& image,
       const vision::ObjectRecognition& r = results[k];
       if (!r.present || known_found_[k]) continue;
       const vision::ObjectView& view = catalog_->database.views()[std::size_t(r.best_view)];
-      std::vector<vision::FeatureMatch> matches =
-          vision::matchFeatures(view.features, scene, config_.recognition.match);
+      std::vector<vision::FeatureMatch> matches = r.best_view_match_list;
       if (config_.verify_geometry)
         matches = vision::consistentMatches(view.features, scene, matches, config_.verification);
       const double fraction = double(matches.size()) / double(view.features.size());

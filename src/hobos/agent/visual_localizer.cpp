@@ -18,25 +18,6 @@ Mat3d levellingOf(const Mat3d& R_parent_camera) {
   return vision::levellingRotation(R_parent_camera.transpose() * Vec3d(0.0, 0.0, -1.0));
 }
 
-// The strongest `count` keys of an image (all of them for 0 or fewer keys).
-vision::ImageFeatures strongest(const vision::ImageFeatures& image, int count) {
-  if (count <= 0 || int(image.size()) <= count) return image;
-  std::vector<std::size_t> order(image.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::nth_element(order.begin(), order.begin() + count, order.end(),
-                   [&](std::size_t a, std::size_t b) {
-                     return image.keypoints[a].response > image.keypoints[b].response;
-                   });
-  vision::ImageFeatures kept;
-  for (int i = 0; i < count; ++i) {
-    const std::size_t k = order[std::size_t(i)];
-    kept.keypoints.push_back(image.keypoints[k]);
-    const auto d = image.descriptor(k);
-    kept.descriptors.insert(kept.descriptors.end(), d.begin(), d.end());
-  }
-  return kept;
-}
-
 Eigen::Vector2d rotated(double yaw, const Eigen::Vector2d& v) {
   return Eigen::Rotation2Dd(yaw) * v;
 }
@@ -89,7 +70,7 @@ sim::Pose2d VisualLocalizer::pose(const sim::Pose2d& odometry) const {
 LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
                                           const sim::Pose2d& odometry) {
   LocalizationStep step;
-  const vision::ImageFeatures query = strongest(image, config_.query_keys);
+  const vision::ImageFeatures query = vision::strongestKeypoints(image, config_.query_keys);
   const vision::ViewMapCorrespondences c = index_.match(query);
   step.location = hmm_.update(c.location_matches);  // Eqs. (1)-(3)
   step.naive_location = c.best_location;

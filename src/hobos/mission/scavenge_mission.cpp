@@ -141,6 +141,7 @@ agent::ObjectCatalog buildCatalog(const sim::World& world, const sim::WorldMesh&
         const auto d = all.descriptor(i);
         on_object.descriptors.insert(on_object.descriptors.end(), d.begin(), d.end());
       }
+      on_object = vision::strongestKeypoints(on_object, config.catalog_max_keys);
       if (on_object.empty()) continue;  // seen edge-on or too small: no view
       catalog.database.addView(
           object.name, object.name + "@" + std::to_string(v * 360 / config.catalog_views) + "deg",
@@ -267,8 +268,8 @@ bool ScavengeMissionConfig::isValid(std::string* error) const {
   if (!(slice_min_m < slice_max_m)) return fail("slice_min_m < slice_max_m");
   if (tour_stride < 1) return fail("tour_stride must be >= 1");
   if (people < 0) return fail("people must be >= 0");
-  if (catalog_views < 1 || !(catalog_view_distance_m > 0.0))
-    return fail("catalog views and distance");
+  if (catalog_views < 1 || !(catalog_view_distance_m > 0.0) || catalog_max_keys < 0)
+    return fail("catalog views, distance and keys");
   if (!camera.isValid(&inner)) return fail("camera: " + inner);
   if (!robot.isValid(&inner)) return fail("robot: " + inner);
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);

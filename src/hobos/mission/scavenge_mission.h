@@ -65,6 +65,9 @@ struct ScavengeMissionConfig {
   // The object database: views of each object from around it at this distance.
   int catalog_views = 8;
   double catalog_view_distance_m = 1.2;
+  // The strongest keys of each view kept (0: all). A label seen at 1.2 m shows 340-780 keys;
+  // matching all of them against a 640 x 480 scene took most of each image's time.
+  int catalog_max_keys = 200;
   sim::DiffDriveConfig robot;
   sim::OdometryConfig odometry;
   agent::ScavengerAgentConfig agent;

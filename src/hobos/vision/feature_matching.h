@@ -7,6 +7,7 @@
 // would pass almost always, since d2 >= d1; it is Lowe's ratio test written the other way round.
 // This layer applies d1 < ratio * d2 with ratio 0.6 by default, i.e. d2 / d1 > 1 / 0.6 = 1.67.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,22 @@ struct FeatureMatch {
 [[nodiscard]] std::vector<FeatureMatch> matchFeatures(const ImageFeatures& query,
                                                       const ImageFeatures& train,
                                                       const MatchConfig& config = {});
+
+// One train image prepared once for many queries (an object database's views against one
+// scene): match(q) is matchFeatures(q, train), and with kFlann the forest is built once, not
+// per query. Keeps a reference to `train`. Not thread-safe.
+class FeatureMatcher {
+ public:
+  // Throws InputError for an invalid config.
+  explicit FeatureMatcher(const ImageFeatures& train, const MatchConfig& config = {});
+  ~FeatureMatcher();
+  [[nodiscard]] std::vector<FeatureMatch> match(const ImageFeatures& query) const;
+
+ private:
+  struct Forest;
+  const ImageFeatures* train_;
+  MatchConfig config_;
+  std::unique_ptr<Forest> forest_;  // kFlann only
+};
 
 }  // namespace hobos::vision

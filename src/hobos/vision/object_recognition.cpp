@@ -32,9 +32,11 @@ std::vector<ObjectRecognition> recognizeObjects(const ObjectDatabase& database,
   if (database.empty()) throw InputError("recognizeObjects: the object database is empty");
   std::vector<ObjectRecognition> results;
   for (const std::string& object : database.objects()) results.push_back({object});
+  const FeatureMatcher matcher(scene, config.match);
   for (std::size_t v = 0; v < database.views().size(); ++v) {
     const ObjectView& view = database.views()[v];
-    const int matches = int(matchFeatures(view.features, scene, config.match).size());
+    std::vector<FeatureMatch> found = matcher.match(view.features);
+    const int matches = int(found.size());
     const double fraction = double(matches) / double(view.features.size());
     const auto it = std::find(database.objects().begin(), database.objects().end(), view.object);
     ObjectRecognition& result = results[std::size_t(it - database.objects().begin())];
@@ -42,6 +44,7 @@ std::vector<ObjectRecognition> recognizeObjects(const ObjectDatabase& database,
       result.best_matched_fraction = fraction;
       result.best_view = int(v);
       result.best_view_matches = matches;
+      result.best_view_match_list = std::move(found);
     }
     // "more than 10% of the keys from any view of the object"
     if (fraction > config.min_matched_fraction) result.present = true;

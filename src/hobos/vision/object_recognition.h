@@ -49,10 +49,12 @@ struct ObjectRecognition {
   double best_matched_fraction = 0.0;  // the best view's matched keys / its keys
   int best_view = -1;                  // into ObjectDatabase::views()
   int best_view_matches = 0;
+  std::vector<FeatureMatch> best_view_match_list;  // the best view's keys (query) in the scene
 };
 
-// One result per object of the database, in objects() order. A scene without keys finds
-// nothing. Throws InputError for an empty database or an invalid config.
+// One result per object of the database, in objects() order; the scene is indexed once for
+// all the views (FeatureMatcher). A scene without keys finds nothing. Throws InputError for an
+// empty database or an invalid config.
 [[nodiscard]] std::vector<ObjectRecognition> recognizeObjects(
     const ObjectDatabase& database, const ImageFeatures& scene,
     const ObjectRecognitionConfig& config = {});

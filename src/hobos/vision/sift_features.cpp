@@ -1,5 +1,7 @@
 #include "hobos/vision/sift_features.h"
 
+#include <algorithm>
+#include <numeric>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -55,6 +57,25 @@ ImageFeatures extractSiftFeatures(const GreyImage& image, const SiftConfig& conf
               features.descriptors.begin() + std::ptrdiff_t(r) * kSiftDescriptorLength);
   }
   return features;
+}
+
+ImageFeatures strongestKeypoints(const ImageFeatures& features, int count) {
+  if (count <= 0 || int(features.size()) <= count) return features;
+  std::vector<std::size_t> order(features.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::nth_element(order.begin(), order.begin() + count, order.end(),
+                   [&](std::size_t a, std::size_t b) {
+                     return features.keypoints[a].response > features.keypoints[b].response;
+                   });
+  order.resize(std::size_t(count));
+  std::sort(order.begin(), order.end());  // keep the extraction's order
+  ImageFeatures kept;
+  for (const std::size_t k : order) {
+    kept.keypoints.push_back(features.keypoints[k]);
+    const auto d = features.descriptor(k);
+    kept.descriptors.insert(kept.descriptors.end(), d.begin(), d.end());
+  }
+  return kept;
 }
 
 }  // namespace hobos::vision

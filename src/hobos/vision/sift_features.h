@@ -51,4 +51,7 @@ struct SiftConfig {
 [[nodiscard]] ImageFeatures extractSiftFeatures(const GreyImage& image,
                                                 const SiftConfig& config = {});
 
+// The `count` keys of strongest response (all of them when count <= 0 or there are fewer).
+[[nodiscard]] ImageFeatures strongestKeypoints(const ImageFeatures& features, int count);
+
 }  // namespace hobos::vision
