@@ -33,17 +33,34 @@ FloorPlan deploymentRegion(const FloorPlan& plan, int agents, DisconnectedFreeSp
   return keepOnlyPart(plan, parts, largest);
 }
 
-Deployment deployAgents(const FloorPlan& plan, int agents, const DeploymentConfig& config,
-                        const PottsFlipObserver& observer) {
+namespace {
+
+// Placement and growth on `rng` (seeded with config.seed), which the Potts model then goes on
+// drawing from.
+Deployment startWith(const FloorPlan& plan, int agents, const DeploymentConfig& config,
+                     std::mt19937_64& rng) {
   std::string error;
   if (!config.isValid(&error)) throw InputError("deployment config: " + error);
   Deployment d;
   d.region = deploymentRegion(plan, agents, config.disconnected);
   d.unreachable_free_squares = plan.freeCount() - d.region.freeCount();
-  std::mt19937_64 rng(config.seed);
   d.agent_squares = sampleAgentSquares(d.region, agents, rng);
   d.grown = growRegions(d.region, d.agent_squares);
   d.equalized = d.grown;
+  return d;
+}
+
+}  // namespace
+
+Deployment startDeployment(const FloorPlan& plan, int agents, const DeploymentConfig& config) {
+  std::mt19937_64 rng(config.seed);
+  return startWith(plan, agents, config, rng);
+}
+
+Deployment deployAgents(const FloorPlan& plan, int agents, const DeploymentConfig& config,
+                        const PottsFlipObserver& observer) {
+  std::mt19937_64 rng(config.seed);
+  Deployment d = startWith(plan, agents, config, rng);
   d.potts = equalizeAreas(d.region, d.equalized, config.potts, rng, observer);
   return d;
 }

@@ -40,6 +40,13 @@ struct Deployment {
 [[nodiscard]] FloorPlan deploymentRegion(const FloorPlan& plan, int agents,
                                          DisconnectedFreeSpace disconnected);
 
+// The deployment's start, before the Potts model: the agents placed and their regions grown
+// (`equalized` is the grown start, `potts` empty), exactly as deployAgents makes them for the
+// same seed. Every robot of a distributed deployment (distributed_potts.h) computes it alike
+// from the shared plan and seed. Throws InputError as deployAgents does.
+[[nodiscard]] Deployment startDeployment(const FloorPlan& plan, int agents,
+                                         const DeploymentConfig& config = {});
+
 // Deploys `agents` agents; deterministic for a seed. Throws InputError as deploymentRegion
 // does and for an invalid config.
 [[nodiscard]] Deployment deployAgents(const FloorPlan& plan, int agents,
