@@ -6,6 +6,12 @@
 // coefficient of variation of the areas, the boundary length and the time, and how many runs
 // gave contiguous regions; the worst imbalance and the worst spread (largest minus smallest
 // area) over the seeds as well.
+//
+// With --distributed, a second table: the centralized Potts model against the distributed one
+// (deploy/distributed_potts.h, all nodes in one process, messages through an in-process
+// channel with --delay-max rounds of delay and --loss), with the rounds (sweeps for the
+// centralized model), the messages and their bytes; --paper-only adds the distributed model
+// under the paper's constraints alone (no taker rule, no routing).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -19,6 +25,7 @@
 #include "hobos/deploy/agent_placement.h"
 #include "hobos/deploy/deployment.h"
 #include "hobos/deploy/geodesic_voronoi.h"
+#include "hobos/deploy/in_process_potts.h"
 #include "hobos/deploy/paper_floor_plans.h"
 #include "hobos/deploy/partition_metrics.h"
 #include "hobos/deploy/region_growing.h"
@@ -63,6 +70,24 @@ void printRow(const char* map, int agents, const char* method, const Runs& r, in
               with_sweeps ? std::to_string(static_cast<int>(median(r.sweeps))).c_str() : "-");
 }
 
+struct DistributedRuns {
+  Runs quality;
+  std::vector<double> rounds, messages, kilobytes;
+  int agreed = 0;
+};
+
+void printDistributedRow(const char* map, int agents, const char* method, const DistributedRuns& r,
+                         int seeds) {
+  std::printf(
+      "| %s | %d | %s | %.3f | %.3f | %.0f | %.4f | %d/%d | %d/%d | %.0f | %.0f | %.0f | %.0f | "
+      "%.1f |\n",
+      map, agents, method, median(r.quality.imbalance),
+      *std::max_element(r.quality.imbalance.begin(), r.quality.imbalance.end()),
+      *std::max_element(r.quality.spread.begin(), r.quality.spread.end()), median(r.quality.cv),
+      r.quality.contiguous, seeds, r.agreed, seeds, median(r.quality.boundary), median(r.rounds),
+      median(r.messages), median(r.kilobytes), median(r.quality.time_ms));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,7 +110,70 @@ int main(int argc, char** argv) {
   app.add_option("--low-slack", config.potts.low_temperature_area_slack,
                  "smoothing may take a region this many squares below the optimal area");
   app.add_option("--lloyd-iterations", voronoi.max_iterations, "Lloyd steps at most");
+  bool distributed = false, paper_only = false;
+  ExchangeChannel channel;
+  app.add_flag("--distributed", distributed,
+               "compare the distributed Potts model with the centralized one instead");
+  app.add_flag("--paper-only", paper_only,
+               "--distributed: also the distributed model under the paper's constraints alone");
+  app.add_option("--delay-max", channel.max_delay_rounds,
+                 "--distributed: messages take 1..this many rounds");
+  app.add_option("--loss", channel.loss, "--distributed: share of messages lost");
   CLI11_PARSE(app, argc, argv);
+
+  if (distributed) {
+    std::printf(
+        "| map | agents | method | imbalance max/min | worst imbalance | worst spread (squares) | "
+        "area CV | contiguous | agreed | boundary length | rounds | messages | kB sent | "
+        "time (ms) |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    DistributedPottsConfig extended;
+    extended.potts = config.potts;
+    DistributedPottsConfig paper = extended;
+    paper.taker_at_most_optimal = false;
+    paper.route_to_smaller = false;
+    for (const auto& [name, plan] :
+         {std::pair<const char*, FloorPlan>{"U", uShapedFloorPlan()},
+          std::pair<const char*, FloorPlan>{"holes", floorPlanWithHoles()}}) {
+      if (maps.find(name == std::string("U") ? "u" : "holes") == std::string::npos) continue;
+      for (const int agents : agent_counts) {
+        DistributedRuns central, dist, dist_paper;
+        for (int k = 0; k < seeds; ++k) {
+          config.seed = first_seed + static_cast<std::uint64_t>(k);
+          channel.seed = config.seed;
+          Deployment d;
+          const double potts_s = seconds([&] { d = deployAgents(plan, agents, config); });
+          central.quality.add(measurePartition(d.region, d.equalized), potts_s);
+          central.rounds.push_back(d.potts.high_temperature_sweeps +
+                                   d.potts.low_temperature_sweeps);
+          central.messages.push_back(0);
+          central.kilobytes.push_back(0);
+          ++central.agreed;
+          using Case = std::pair<DistributedRuns*, const DistributedPottsConfig*>;
+          for (const auto& [runs, cfg] : {Case{&dist, &extended}, Case{&dist_paper, &paper}}) {
+            if (runs == &dist_paper && !paper_only) continue;
+            InProcessPottsRun r;
+            const DistributedPottsConfig& node_config = *cfg;
+            const double s = seconds([&] {
+              r = runInProcessPotts(plan, agents, config, node_config, channel,
+                                    2 * config.potts.max_high_temperature_sweeps + 1000);
+            });
+            runs->quality.add(measurePartition(r.start.region, r.partition), s);
+            runs->rounds.push_back(r.rounds);
+            runs->messages.push_back(static_cast<double>(r.messages_sent));
+            runs->kilobytes.push_back(static_cast<double>(r.bytes_sent) / 1e3);
+            runs->agreed += r.agreed ? 1 : 0;
+          }
+        }
+        printDistributedRow(name, agents, "Potts (Eq. 8), centralized", central, seeds);
+        printDistributedRow(name, agents, "distributed Potts", dist, seeds);
+        if (paper_only)
+          printDistributedRow(name, agents, "distributed, paper's constraints only", dist_paper,
+                              seeds);
+      }
+    }
+    return 0;
+  }
 
   std::printf(
       "| map | agents | method | imbalance max/min | worst imbalance | worst spread (squares) | "
