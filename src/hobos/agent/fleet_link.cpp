@@ -41,7 +41,7 @@ void FleetLink::receive(const net::NetAction& action, double now_s) {
     return;
   }
   const auto* item = std::get_if<net::DeliverFleetItem>(&action);
-  if (item == nullptr || item->key.origin == self_) return;
+  if (item == nullptr || item->key.origin == self_ || item->key.item >= kDeploymentItem) return;
   const RobotId origin = item->key.origin;
   if (item->key.item >= kGridItem) {
     ++stats_.grids_received;

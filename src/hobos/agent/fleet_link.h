@@ -24,8 +24,11 @@ namespace hobos::agent {
 
 // Item ids of fleet data: a patch's id is its patch id (below kGridItem); a robot's grid
 // deltas are the versions of kGridItem + its incarnation (a restarted robot numbers its
-// grid's versions from 1 again, under a new item).
+// grid's versions from 1 again, under a new item; incarnations below 2^30); from
+// kDeploymentItem up, the distributed deployment's region states
+// (mission/distributed_deployment.h), which the link ignores.
 inline constexpr std::uint32_t kGridItem = 0x8000'0000u;
+inline constexpr std::uint32_t kDeploymentItem = 0xC000'0000u;
 
 // What one robot's link carried, by kind (payload bytes: the agent's encoded messages).
 struct FleetLinkStats {
@@ -43,7 +46,7 @@ class FleetLink {
  public:
   // incarnation: which run of the robot's software this is (net::NetConfig::incarnation).
   explicit FleetLink(RobotId self, std::uint32_t incarnation = 0)
-      : self_(self), grid_item_(kGridItem + (incarnation & 0x7FFF'FFFFu)) {}
+      : self_(self), grid_item_(kGridItem + (incarnation & 0x3FFF'FFFFu)) {}
 
   // One of this robot's outgoing messages onto its node. Throws InputError for a patch update
   // whose header is damaged or names another robot, or a patch id at or above kGridItem.
