@@ -475,6 +475,7 @@ struct ScavengeOptions {
   int people = 6;
   double max_time_s = 900.0;
   std::string radio = "ideal";
+  std::string deploy = "centralized";
   fs::path out = "hobos-scavenge";
 };
 
@@ -505,6 +506,11 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
   cmd->add_option("--radio", o.radio, "How HOBOSnet's frames travel: ideal or range")
       ->check(CLI::IsMember({"ideal", "range"}))
       ->capture_default_str();
+  cmd->add_option("--deploy", o.deploy,
+                  "Who divides the plan: centralized (one computer, as the paper) or distributed "
+                  "(the robots over HOBOSnet before they start)")
+      ->check(CLI::IsMember({"centralized", "distributed"}))
+      ->capture_default_str();
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -517,13 +523,21 @@ int runScavenge(const ScavengeOptions& o) {
   config.max_time_s = o.max_time_s;
   config.network.radio =
       o.radio == "range" ? mission::RadioMode::kRange : mission::RadioMode::kIdeal;
-  std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio\n",
-              world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str());
+  config.deployment_mode = o.deploy == "distributed" ? mission::DeploymentMode::kDistributed
+                                                     : mission::DeploymentMode::kCentralized;
+  std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s deployment\n",
+              world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str(),
+              o.deploy.c_str());
   ProgressBar bar("objects found");
   bar(0, world.objects.size());
   const mission::ScavengeMissionResult result = mission::runScavengeMission(
       world, config,
       [&](double, int found, int total) { bar(std::size_t(found), std::size_t(total)); });
+  if (config.deployment_mode == mission::DeploymentMode::kDistributed)
+    std::printf("distributed deployment: %s after %.1f s, %llu frames, %llu bytes\n",
+                result.deployment_agreed ? "agreed" : "NOT agreed", result.deployment_time_s,
+                static_cast<unsigned long long>(result.deployment_frames),
+                static_cast<unsigned long long>(result.deployment_bytes));
   mission::writeScavengeOutputs(o.out, result, config);
   for (const mission::ObjectReport& obj : result.objects)
     if (obj.found)

@@ -246,6 +246,8 @@ bool ScavengeMissionConfig::isValid(std::string* error) const {
   if (!odometry.isValid(&inner)) return fail("odometry: " + inner);
   if (!agent.isValid(&inner)) return fail("agent: " + inner);
   if (!deployment.isValid(&inner)) return fail("deployment: " + inner);
+  if (deployment_mode == DeploymentMode::kDistributed && !distributed_deployment.isValid(&inner))
+    return fail("distributed deployment: " + inner);
   if (network.radio == RadioMode::kInProcess) return fail("radio: ideal or range");
   if (!network.net.isValid(&inner)) return fail(inner);
   if (!(state_period_s > 0.0)) return fail("state_period_s must be > 0");
@@ -282,7 +284,28 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     for (int x = 0; x < plan_slice.width; ++x) plan.setFree(x, y, !plan_slice.isBlocked(x, y));
   deploy::DeploymentConfig deployment = config.deployment;
   deployment.seed = config.seed;
-  const deploy::Deployment d = deploy::deployAgents(plan, config.robots, deployment);
+  deploy::Deployment d;
+  if (config.deployment_mode == DeploymentMode::kDistributed) {
+    // The robots, standing at their starts, divide the plan among themselves over HOBOSnet.
+    std::vector<Transform> T_world_start;
+    for (int i = 0; i < config.robots; ++i) {
+      const sim::RobotStart& s = world.robot_starts[std::size_t(i)];
+      T_world_start.push_back(Eigen::Translation3d(s.position_world) *
+                              Eigen::AngleAxisd(s.yaw_rad, Vec3d::UnitZ()));
+    }
+    DistributedDeploymentConfig distributed = config.distributed_deployment;
+    distributed.potts.potts = deployment.potts;
+    const DistributedDeploymentResult dd = runDistributedDeployment(
+        plan, config.robots, deployment, distributed, config.network, T_world_start, &caster);
+    d = dd.start;
+    d.equalized = dd.partition;
+    result.deployment_time_s = dd.sim_time_s;
+    result.deployment_frames = dd.frames_sent;
+    result.deployment_bytes = dd.bytes_sent;
+    result.deployment_agreed = dd.agreed;
+  } else {
+    d = deploy::deployAgents(plan, config.robots, deployment);
+  }
   result.floor_plan = d.region;
   result.regions = d.equalized;
   result.deployment = deploy::measurePartition(d.region, d.equalized);
@@ -362,6 +385,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
   network_config.robots = config.robots;
   network_config.seed = config.seed;
   sim::SimClock clock(sim::SimClockConfig{std::int64_t(std::llround(1e9 / config.control_hz))});
+  clock.advance(std::int64_t(std::ceil(result.deployment_time_s / clock.step_s())));
   SimFleetNetwork network(network_config, clock.step_ns());
   const sim::Rate image_rate = clock.rate(config.image_hz);
   const sim::Rate people_rate = clock.rate(config.people_update_hz);

@@ -22,6 +22,7 @@
 #include "hobos/agent/scavenger_agent.h"
 #include "hobos/deploy/deployment.h"
 #include "hobos/deploy/partition_metrics.h"
+#include "hobos/mission/distributed_deployment.h"
 #include "hobos/mission/sim_fleet_network.h"
 #include "hobos/mission/sim_mission.h"
 #include "hobos/net/net_stats.h"
@@ -31,6 +32,11 @@
 #include "hobos/sim/world.h"
 
 namespace hobos::mission {
+
+// Who divides the plan: one computer, as the paper did (deploy::deployAgents), or the robots
+// together over HOBOSnet from their starts (distributed_deployment.h), the mission's clock
+// starting when they agree.
+enum class DeploymentMode : std::uint8_t { kCentralized, kDistributed };
 
 struct ScavengeMissionConfig {
   int robots = 3;
@@ -57,6 +63,8 @@ struct ScavengeMissionConfig {
   sim::OdometryConfig odometry;
   agent::ScavengerAgentConfig agent;
   deploy::DeploymentConfig deployment;
+  DeploymentMode deployment_mode = DeploymentMode::kCentralized;
+  DistributedDeploymentConfig distributed_deployment;  // kDistributed (its potts: deployment's)
   SimFleetNetworkConfig network;  // radio, link model, protocol (robots and seed set here)
   double state_period_s = 5.0;    // general info to the fleet (HOBOS paper, "State Update")
 
@@ -102,6 +110,11 @@ struct ScavengeMissionResult {
   deploy::FloorPlan floor_plan;  // the deployment squares
   deploy::Partition regions;     // after the Potts model
   deploy::PartitionMetrics deployment;
+  // kDistributed: the simulated time the robots took to agree (the mission starts then), the
+  // frames and bytes their radios sent, and whether they agreed (else: the fleet's partition).
+  double deployment_time_s = 0.0;
+  std::uint64_t deployment_frames = 0, deployment_bytes = 0;
+  bool deployment_agreed = true;
   double plan_origin_x_m = 0.0, plan_origin_y_m = 0.0;
   int people = 0;
 };
