@@ -51,16 +51,18 @@ DistributedDeploymentResult runDistributedDeployment(const deploy::FloorPlan& pl
   net::RadioTransport& transport = fleet.transport();
   const sim::Rate round_rate = clock.rate(1.0 / config.round_period_s);
 
+  std::vector<std::uint32_t> state_versions(nodes.size(), 0);  // of each robot's item
   // A node's messages onto its robot's HOBOSnet node.
   auto dispatch = [&](std::size_t i, const std::vector<deploy::OutgoingPottsMessage>& out,
                       double now_s) {
     for (const deploy::OutgoingPottsMessage& m : out) {
       std::vector<std::uint8_t> bytes = deploy::encodePottsMessage(m.message);
       if (m.to == deploy::kEveryNode) {
-        // A state: a new version of the robot's item (a state sent again is the same one).
-        const auto& state = std::get<deploy::RegionState>(m.message);
+        // A state, new or sent again: a new version of the robot's item each time. (Sending a
+        // state again under its old version would be no news to HOBOSnet; in long runs some
+        // versions never reached every peer, and the last one must.)
         const std::size_t size = bytes.size();
-        if (transport.node(i).publishFleetItem(agent::kDeploymentItem, state.state_version,
+        if (transport.node(i).publishFleetItem(agent::kDeploymentItem, ++state_versions[i],
                                                std::move(bytes))) {
           ++result.states_published;
           result.potts_bytes += size;
@@ -138,6 +140,7 @@ DistributedDeploymentResult runDistributedDeployment(const deploy::FloorPlan& pl
     result.frames_sent += transport.traffic(i).frames_sent;
     result.bytes_sent += transport.traffic(i).bytes_sent;
     result.robots.push_back(nodes[i].stats());
+    result.network.push_back(transport.node(i).stats());
     result.held.push_back(nodes[i].agreed() ? nodes[i].agreedPartition() : deploy::Partition{});
   }
   return result;

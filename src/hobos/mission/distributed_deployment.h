@@ -15,6 +15,7 @@
 #include "hobos/deploy/deployment.h"
 #include "hobos/deploy/distributed_potts.h"
 #include "hobos/mission/sim_fleet_network.h"
+#include "hobos/net/net_stats.h"
 #include "hobos/sim/ray_caster.h"
 
 namespace hobos::mission {
@@ -28,17 +29,18 @@ struct DistributedDeploymentConfig {
 };
 
 struct DistributedDeploymentResult {
-  deploy::Deployment start;     // placement and growth, as every robot computed it
-  deploy::Partition partition;  // what the robots agreed on (robot 0's)
+  deploy::Deployment start;             // placement and growth, as every robot computed it
+  deploy::Partition partition;          // what the robots agreed on (robot 0's)
   std::vector<deploy::Partition> held;  // per robot: the final partition it holds (or none)
-  bool agreed = false;          // every robot holds the same final partition
-  double sim_time_s = 0.0;      // until then (or max_time_s)
-  int rounds = 0;               // node rounds of robot 0
+  bool agreed = false;                  // every robot holds the same final partition
+  double sim_time_s = 0.0;              // until then (or max_time_s)
+  int rounds = 0;                       // node rounds of robot 0
   std::uint64_t frames_sent = 0, bytes_sent = 0;  // by the robots' radios, all frames
   std::uint64_t offers_and_replies = 0, states_published = 0;
   std::uint64_t potts_bytes = 0;        // encoded messages handed to HOBOSnet
   std::uint64_t messages_rejected = 0;  // delivered but refused (InputError): never expected
   std::vector<deploy::DistributedPottsStats> robots;
+  std::vector<net::NetStats> network;  // per robot's HOBOSnet node
 };
 
 // Deploys `robots` robots on `plan` (deployment.seed: the start and the Gibbs draws;
