@@ -487,6 +487,7 @@ struct ScavengeOptions {
   std::string radio = "ideal";
   std::string localization = "vision";
   fs::path floor_plan;
+  std::string deploy = "centralized";
   fs::path out = "hobos-scavenge";
 };
 
@@ -526,6 +527,11 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
                   "The floor plan the robots receive instead of the world's slice: a map_server "
                   "YAML (and its PGM) in the world frame, origin yaw 0; unknown cells are free "
                   "for D* Lite but not searched");
+  cmd->add_option("--deploy", o.deploy,
+                  "Who divides the plan: centralized (one computer, as the paper) or distributed "
+                  "(the robots over HOBOSnet before they start)")
+      ->check(CLI::IsMember({"centralized", "distributed"}))
+      ->capture_default_str();
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -544,9 +550,13 @@ int runScavenge(const ScavengeOptions& o) {
       o.radio == "range" ? mission::RadioMode::kRange : mission::RadioMode::kIdeal;
   config.localization = o.localization == "odometry" ? mission::ScavengeLocalization::kOdometry
                                                      : mission::ScavengeLocalization::kVision;
-  std::printf("world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s localization\n",
-              world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str(),
-              o.localization.c_str());
+  config.deployment_mode = o.deploy == "distributed" ? mission::DeploymentMode::kDistributed
+                                                     : mission::DeploymentMode::kCentralized;
+  std::printf(
+      "world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s localization, %s "
+      "deployment\n",
+      world.name.c_str(), world.objects.size(), o.robots, o.people, o.radio.c_str(),
+      o.localization.c_str(), o.deploy.c_str());
   if (config.floor_plan)
     std::printf("floor plan %s: %d x %d cells of %g m\n", config.floor_plan_name.c_str(),
                 config.floor_plan->width, config.floor_plan->height,
@@ -561,6 +571,11 @@ int runScavenge(const ScavengeOptions& o) {
                std::to_string(p.objects_found) + "/" + std::to_string(p.objects) + " found");
       });
   hunt.finish();
+  if (config.deployment_mode == mission::DeploymentMode::kDistributed)
+    std::printf("distributed deployment: %s after %.1f s, %llu frames, %llu bytes\n",
+                result.deployment_agreed ? "agreed" : "NOT agreed", result.deployment_time_s,
+                static_cast<unsigned long long>(result.deployment_frames),
+                static_cast<unsigned long long>(result.deployment_bytes));
   mission::writeScavengeOutputs(o.out, result, config);
   for (const mission::ObjectReport& obj : result.objects)
     if (obj.found)
