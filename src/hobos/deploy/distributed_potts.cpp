@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "hobos/core/error.h"
+#include "hobos/deploy/potts_conditional.h"
 
 namespace hobos::deploy {
 namespace {
@@ -247,46 +248,14 @@ void DistributedPottsNode::sweep(std::vector<OutgoingPottsMessage>& out) {
     // Constraint 2: only while the region (its squares not on offer) is larger than the
     // optimal area; and never the last square of C_k.
     if (!(committed_ > min_area_exclusive) || committed_ < 2) break;
-    // The histogram of the labels in N(i), the 4-neighbours, in this node's view.
-    std::array<int, 4> labels{};
-    std::array<int, 4> counts{};
-    int entries = 0;
-    bool border = false;
-    plan_.forEachFreeNeighbour(s, [&](int n) {
-      const int l = view_[static_cast<std::size_t>(n)];
-      if (l < 0) return;
-      border = border || l != self_;
-      for (int e = 0; e < entries; ++e) {
-        if (labels[static_cast<std::size_t>(e)] == l) {
-          ++counts[static_cast<std::size_t>(e)];
-          return;
-        }
-      }
-      labels[static_cast<std::size_t>(entries)] = l;
-      counts[static_cast<std::size_t>(entries++)] = 1;
-    });
+    // The histogram of the labels in N(i), the 4-neighbours.
+    const NeighbourLabels h =
+        neighbourLabels(plan_, s, self_, [&](int n) { return view_[static_cast<std::size_t>(n)]; });
     // Constraint 1: only squares on a border between regions.
-    if (!border) continue;
+    if (!h.border) continue;
     // Constraint 3: squares far from the region's centre of mass are visited more often.
     if (uniform_(rng_) >= visitProbability(s)) continue;
-    // Eq. (8) for each non-zero histogram entry, normalized; the label where the CDF first
-    // exceeds a uniform draw.
-    std::array<double, 4> weight{};
-    double total = 0.0;
-    for (int e = 0; e < entries; ++e) {
-      weight[static_cast<std::size_t>(e)] = std::exp(beta * counts[static_cast<std::size_t>(e)]);
-      total += weight[static_cast<std::size_t>(e)];
-    }
-    const double r = uniform_(rng_) * total;
-    int to = labels[static_cast<std::size_t>(entries - 1)];
-    double cdf = 0.0;
-    for (int e = 0; e < entries; ++e) {
-      cdf += weight[static_cast<std::size_t>(e)];
-      if (cdf > r) {
-        to = labels[static_cast<std::size_t>(e)];
-        break;
-      }
-    }
+    const int to = drawPottsLabel(h, beta, uniform_(rng_));  // Eq. (8)
     if (to == self_) continue;
     // taker_at_most_optimal: not to a region that its latest state shows too large to take.
     if (config_.taker_at_most_optimal) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hobos/core/error.h"
+#include "hobos/deploy/potts_conditional.h"
 
 namespace hobos::deploy {
 namespace {
@@ -53,45 +54,12 @@ class PottsSampler {
       // Constraint 2: only squares of a region larger than the optimal area (less the slack).
       if (!(regions_[static_cast<std::size_t>(from)].area > min_area_exclusive)) continue;
       // The histogram of the labels in N(i), the 4-neighbours.
-      std::array<int, 4> labels{};
-      std::array<int, 4> counts{};
-      int entries = 0;
-      bool border = false;
-      plan_.forEachFreeNeighbour(s, [&](int n) {
-        const int l = label(n);
-        if (l < 0) return;
-        border = border || l != from;
-        for (int e = 0; e < entries; ++e) {
-          if (labels[static_cast<std::size_t>(e)] == l) {
-            ++counts[static_cast<std::size_t>(e)];
-            return;
-          }
-        }
-        labels[static_cast<std::size_t>(entries)] = l;
-        counts[static_cast<std::size_t>(entries++)] = 1;
-      });
+      const NeighbourLabels h = neighbourLabels(plan_, s, from, [&](int n) { return label(n); });
       // Constraint 1: only squares on a border between regions.
-      if (!border) continue;
+      if (!h.border) continue;
       // Constraint 3: squares far from their region's centre of mass are visited more often.
       if (uniform_(rng_) >= visitProbability(s, from)) continue;
-      // Eq. (8) for each non-zero histogram entry, normalized; the label where the CDF first
-      // exceeds a uniform draw.
-      std::array<double, 4> weight{};
-      double total = 0.0;
-      for (int e = 0; e < entries; ++e) {
-        weight[static_cast<std::size_t>(e)] = std::exp(beta * counts[static_cast<std::size_t>(e)]);
-        total += weight[static_cast<std::size_t>(e)];
-      }
-      const double r = uniform_(rng_) * total;
-      int to = labels[static_cast<std::size_t>(entries - 1)];
-      double cdf = 0.0;
-      for (int e = 0; e < entries; ++e) {
-        cdf += weight[static_cast<std::size_t>(e)];
-        if (cdf > r) {
-          to = labels[static_cast<std::size_t>(e)];
-          break;
-        }
-      }
+      const int to = drawPottsLabel(h, beta, uniform_(rng_));  // Eq. (8)
       if (to == from) continue;
       if (config_.keep_regions_contiguous && wouldCutRegion(s, from)) continue;
       PottsFlip flip{phase,

@@ -138,6 +138,9 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   std::size_t found = 0;
   for (const ObjectReport& o : result.objects) found += o.found;
   const deploy::PartitionMetrics& m = result.deployment;
+  std::vector<double> regions_m2;
+  for (const int squares : m.areas)
+    regions_m2.push_back(squares * config.plan_square_m * config.plan_square_m);
   nlohmann::json metrics = {
       {"world", result.world},
       {"robots", robots},
@@ -150,7 +153,8 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
       {"people", result.people},
       {"deployment",
        {{"square_m", config.plan_square_m},
-        {"regions_m2", m.areas},
+        {"regions_squares", m.areas},
+        {"regions_m2", regions_m2},
         {"imbalance", m.imbalance},
         {"area_cv", m.area_cv},
         {"contiguous", m.contiguous},
