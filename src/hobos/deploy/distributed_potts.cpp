@@ -54,7 +54,6 @@ DistributedPottsNode::DistributedPottsNode(FloorPlan plan, const Partition& star
   hold_.assign(n, kNotHeld);
   version_.assign(n, 0);
   view_ = start.label;
-  mark_.assign(n, 0);
   for (int s = 0; s < plan_.size(); ++s) {
     const int l = start.label[static_cast<std::size_t>(s)];
     if (plan_.isFree(s) != (l != kUnclaimed) || l < kUnclaimed || l >= regions_)
@@ -106,56 +105,6 @@ double DistributedPottsNode::visitProbability(int square) const {
   if (reference <= 0.0) return 1.0;
   return std::clamp(std::sqrt(dx * dx + dy * dy) / reference, config_.potts.min_visit_probability,
                     1.0);
-}
-
-// Whether C_k \ {square} is one 4-connected piece (C_k is). First the 8 squares around it:
-// if its 4-neighbours in C_k are joined through that ring, C_k stays whole; otherwise a
-// breadth-first search inside C_k (without the square) from one of them must reach the others.
-bool DistributedPottsNode::removalKeepsCommittedConnected(int square) {
-  static constexpr std::array<int, 8> kRingDx = {0, 1, 1, 1, 0, -1, -1, -1};
-  static constexpr std::array<int, 8> kRingDy = {-1, -1, 0, 1, 1, 1, 0, -1};
-  const int x = plan_.xOf(square);
-  const int y = plan_.yOf(square);
-  std::array<bool, 8> in{};
-  int in_count = 0;
-  for (std::size_t k = 0; k < 8; ++k) {
-    const int qx = x + kRingDx[k], qy = y + kRingDy[k];
-    in[k] = plan_.isFree(qx, qy) && inCommitted(plan_.index(qx, qy));
-    in_count += in[k] ? 1 : 0;
-  }
-  if (in_count == 8) return true;
-  int runs_with_neighbour = 0;
-  const auto start = static_cast<std::size_t>(std::find(in.begin(), in.end(), false) - in.begin());
-  bool in_run = false, run_has_neighbour = false;
-  for (std::size_t step = 1; step <= 8; ++step) {
-    const std::size_t k = (start + step) % 8;
-    if (in[k]) {
-      in_run = true;
-      run_has_neighbour = run_has_neighbour || k % 2 == 0;
-    } else if (in_run) {
-      runs_with_neighbour += run_has_neighbour ? 1 : 0;
-      in_run = run_has_neighbour = false;
-    }
-  }
-  if (runs_with_neighbour <= 1) return true;
-  std::vector<int> targets;
-  plan_.forEachFreeNeighbour(square, [&](int n) {
-    if (inCommitted(n)) targets.push_back(n);
-  });
-  ++stamp_;
-  mark_[static_cast<std::size_t>(square)] = stamp_;
-  queue_.assign(1, targets.front());
-  mark_[static_cast<std::size_t>(targets.front())] = stamp_;
-  std::size_t reached = 1;
-  for (std::size_t head = 0; head < queue_.size() && reached < targets.size(); ++head) {
-    plan_.forEachFreeNeighbour(queue_[head], [&](int n) {
-      if (mark_[static_cast<std::size_t>(n)] == stamp_ || !inCommitted(n)) return;
-      mark_[static_cast<std::size_t>(n)] = stamp_;
-      queue_.push_back(n);
-      if (std::find(targets.begin(), targets.end(), n) != targets.end()) ++reached;
-    });
-  }
-  return reached == targets.size();
 }
 
 std::uint32_t DistributedPottsNode::resolvedBelow() const {
@@ -272,7 +221,8 @@ void DistributedPottsNode::sweep(std::vector<OutgoingPottsMessage>& out) {
         route_distance_[static_cast<std::size_t>(self_)] < (1 << 30))
       continue;
     // The handshake's invariant: C_k \ {s} one piece, and every square on offer next to it.
-    if (!removalKeepsCommittedConnected(s)) continue;
+    if (!cut_check_.removalKeepsConnected(plan_, s, [&](int q) { return inCommitted(q); }))
+      continue;
     bool pending_attached = true;
     plan_.forEachFreeNeighbour(s, [&](int n) {
       if (hold_[static_cast<std::size_t>(n)] == kOffered)

@@ -80,6 +80,7 @@
 #include "hobos/deploy/partition.h"
 #include "hobos/deploy/potts_equalizer.h"
 #include "hobos/deploy/potts_messages.h"
+#include "hobos/deploy/region_cut.h"
 
 namespace hobos::deploy {
 
@@ -182,7 +183,6 @@ class DistributedPottsNode {
   void updateRouteDistances();
   [[nodiscard]] bool inCommitted(int square) const;
   [[nodiscard]] bool bordersCommitted(int square, int except) const;
-  [[nodiscard]] bool removalKeepsCommittedConnected(int square);
   [[nodiscard]] double visitProbability(int square) const;
   void addToRegion(int square, int sign);
   [[nodiscard]] SquareOffer offerMessage(std::uint32_t id, const Pending& p) const;
@@ -223,9 +223,7 @@ class DistributedPottsNode {
   std::optional<Partition> agreed_;
   DistributedPottsStats stats_;
 
-  std::vector<unsigned> mark_;  // breadth-first search scratch
-  unsigned stamp_ = 0;
-  std::vector<int> queue_;
+  RegionCutCheck cut_check_;
 };
 
 }  // namespace hobos::deploy

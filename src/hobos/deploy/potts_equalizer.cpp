@@ -8,6 +8,7 @@
 
 #include "hobos/core/error.h"
 #include "hobos/deploy/potts_conditional.h"
+#include "hobos/deploy/region_cut.h"
 
 namespace hobos::deploy {
 namespace {
@@ -22,8 +23,7 @@ class PottsSampler {
         config_(config),
         rng_(rng),
         observer_(observer),
-        regions_(static_cast<std::size_t>(partition.regions)),
-        mark_(static_cast<std::size_t>(plan.size()), 0) {
+        regions_(static_cast<std::size_t>(partition.regions)) {
     int claimed = 0;
     for (int s = 0; s < plan.size(); ++s) {
       const int l = label(s);
@@ -114,57 +114,9 @@ class PottsSampler {
     return plan_.isFree(x, y) && label(plan_.index(x, y)) == l;
   }
 
-  // Whether taking square s out of region l leaves l in more than one piece. First the 8
-  // squares around s: if its 4-neighbours in l are joined through that ring, l stays whole;
-  // otherwise a breadth-first search inside l (without s) from one of them must reach the
-  // others.
+  // Whether taking square s out of region l leaves l in more than one piece.
   [[nodiscard]] bool wouldCutRegion(int s, int l) {
-    static constexpr std::array<int, 8> kRingDx = {0, 1, 1, 1, 0, -1, -1, -1};
-    static constexpr std::array<int, 8> kRingDy = {-1, -1, 0, 1, 1, 1, 0, -1};
-    const int x = plan_.xOf(s);
-    const int y = plan_.yOf(s);
-    std::array<bool, 8> in{};
-    int in_count = 0;
-    for (std::size_t k = 0; k < 8; ++k) {
-      in[k] = holds(x + kRingDx[k], y + kRingDy[k], l);
-      in_count += in[k] ? 1 : 0;
-    }
-    if (in_count == 8) return false;
-    // Runs of consecutive ring squares in l that hold a 4-neighbour (even k).
-    int runs_with_neighbour = 0;
-    const std::size_t start =
-        static_cast<std::size_t>(std::find(in.begin(), in.end(), false) - in.begin());
-    bool in_run = false, run_has_neighbour = false;
-    for (std::size_t step = 1; step <= 8; ++step) {
-      const std::size_t k = (start + step) % 8;
-      if (in[k]) {
-        in_run = true;
-        run_has_neighbour = run_has_neighbour || k % 2 == 0;
-      } else if (in_run) {
-        runs_with_neighbour += run_has_neighbour ? 1 : 0;
-        in_run = run_has_neighbour = false;
-      }
-    }
-    if (runs_with_neighbour <= 1) return false;
-    // The exact check inside the region.
-    std::vector<int> targets;
-    plan_.forEachFreeNeighbour(s, [&](int n) {
-      if (label(n) == l) targets.push_back(n);
-    });
-    ++stamp_;
-    mark_[static_cast<std::size_t>(s)] = stamp_;
-    queue_.assign(1, targets.front());
-    mark_[static_cast<std::size_t>(targets.front())] = stamp_;
-    std::size_t reached = 1;
-    for (std::size_t head = 0; head < queue_.size() && reached < targets.size(); ++head) {
-      plan_.forEachFreeNeighbour(queue_[head], [&](int n) {
-        if (mark_[static_cast<std::size_t>(n)] == stamp_ || label(n) != l) return;
-        mark_[static_cast<std::size_t>(n)] = stamp_;
-        queue_.push_back(n);
-        if (std::find(targets.begin(), targets.end(), n) != targets.end()) ++reached;
-      });
-    }
-    return reached < targets.size();
+    return !cut_check_.removalKeepsConnected(plan_, s, [&](int n) { return label(n) == l; });
   }
 
   const FloorPlan& plan_;
@@ -175,9 +127,7 @@ class PottsSampler {
   std::vector<Region> regions_;
   double optimal_area_ = 0.0;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
-  std::vector<unsigned> mark_;
-  unsigned stamp_ = 0;
-  std::vector<int> queue_;
+  RegionCutCheck cut_check_;
 };
 
 }  // namespace
