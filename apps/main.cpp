@@ -66,6 +66,13 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// --world and --world-seed, as every command that loads a world has them.
+void addWorldOptions(CLI::App& cmd, std::string& world, std::uint64_t& world_seed,
+                     const std::string& description) {
+  cmd.add_option("--world", world, description)->capture_default_str();
+  cmd.add_option("--world-seed", world_seed, "Seed of the world generator")->capture_default_str();
+}
+
 // A world file (.yaml) or a generator's world.
 sim::World loadWorld(const std::string& world, std::uint64_t generator_seed) {
   const fs::path path(world);
@@ -361,12 +368,9 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
       "J = U exp(-beta C) over one-to-many Lazy-PRM*, shared grids, patches and intentions. "
       "Runs to the stop coverage or the time limit; writes the merged map, trajectories, "
       "coverage.csv and metrics.json.");
-  cmd->add_option("--world", o.world,
+  addWorldOptions(*cmd, o.world, o.world_seed,
                   "A world generator (carpark, storage, office, maze, hobos_u, hobos_holes) or a "
-                  "world file (.yaml)")
-      ->capture_default_str();
-  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
-      ->capture_default_str();
+                  "world file (.yaml)");
   cmd->add_option("--seed", o.seed, "Seed of the random starts and of all noise")
       ->capture_default_str();
   cmd->add_option("--robots", o.robots, "Number of robots")
@@ -498,12 +502,9 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
       "the plan by the Potts model, covers each region with D* Lite among walking people, "
       "recognizes the objects by SIFT and reports where they are over HOBOSnet. Writes "
       "metrics.json, objects.csv, the floor plan, regions.png and trajectories.");
-  cmd->add_option(
-         "--world", o.world,
-         "A world generator (office, carpark, storage, ...) or a world file (.yaml) with objects")
-      ->capture_default_str();
-  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
-      ->capture_default_str();
+  addWorldOptions(
+      *cmd, o.world, o.world_seed,
+      "A world generator (office, carpark, storage, ...) or a world file (.yaml) with objects");
   cmd->add_option("--seed", o.seed, "Seed of the deployment, the people and all noise")
       ->capture_default_str();
   cmd->add_option("--robots", o.robots, "Number of robots")
@@ -716,10 +717,8 @@ void addBenchAlignCommand(CLI::App& bench, BenchAlignOptions& o) {
       "Paper 000's map alignment experiment (Figs. 4 and 5): a double loop with drifting "
       "odometry, mapped without and with Algorithm 1; writes runs.csv, table.md and each "
       "mission's outputs");
-  cmd->add_option("--world", o.world, "A world generator or a world file (.yaml) with the route")
-      ->capture_default_str();
-  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
-      ->capture_default_str();
+  addWorldOptions(*cmd, o.world, o.world_seed,
+                  "A world generator or a world file (.yaml) with the route");
   cmd->add_option("--route", o.route, "The closed route to drive")->capture_default_str();
   cmd->add_option("--laps", o.laps, "Laps (2: the paper's double loop)")
       ->check(CLI::Range(1, 100))
@@ -826,10 +825,8 @@ void addBenchScavengeCommand(CLI::App& bench, BenchScavengeOptions& o) {
       "The HOBOS paper's scaling: the scavenger hunt for each team size and seed, the time "
       "until every object is found and its speed-up against the smallest team; writes "
       "runs.csv, table.md and each mission's outputs");
-  cmd->add_option("--world", o.world, "A world generator or a world file (.yaml) with objects")
-      ->capture_default_str();
-  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
-      ->capture_default_str();
+  addWorldOptions(*cmd, o.world, o.world_seed,
+                  "A world generator or a world file (.yaml) with objects");
   cmd->add_option("--robots", o.team_sizes, "Team sizes")
       ->delimiter(',')
       ->check(CLI::Range(1, 64))
@@ -893,10 +890,7 @@ void addBenchCommand(CLI::App& app, BenchExploreOptions& o, BenchAlignOptions& a
       "explore",
       "Paper 000's Table I: missions from random starts for each strategy and team size, "
       "stopped at the stop coverage; writes runs.csv and table.md");
-  cmd->add_option("--world", o.world, "A world generator or a world file (.yaml)")
-      ->capture_default_str();
-  cmd->add_option("--world-seed", o.world_seed, "Seed of the world generator")
-      ->capture_default_str();
+  addWorldOptions(*cmd, o.world, o.world_seed, "A world generator or a world file (.yaml)");
   cmd->add_option("--robots", o.team_sizes, "Team sizes")
       ->delimiter(',')
       ->check(CLI::Range(1, 64))
