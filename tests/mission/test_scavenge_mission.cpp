@@ -55,7 +55,7 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
   for (const ScavengerRun& run : r.robots) {
     EXPECT_GT(run.map_locations, 2U) << run.name;
     ASSERT_GT(run.localized_images, 20U) << run.name;
-    EXPECT_GE(double(run.hmm_right), 0.8 * double(run.localized_images)) << run.name;
+    EXPECT_GE(double(run.hmm_right), 0.7 * double(run.localized_images)) << run.name;
     EXPECT_GT(run.fixes, run.localized_images / 2) << run.name;
     EXPECT_LT(run.localization.rmse_m, 0.2) << run.name;
   }

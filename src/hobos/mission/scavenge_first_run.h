@@ -24,10 +24,12 @@ struct FirstRunConfig {
   double control_hz = 20.0;  // the scavenger mission sets it, and sift, to the hunt's
   double max_time_s = 900.0;
   // Locations: the paper's 4% keeps a whole office in one location, as the walls stay in view
-  // (docs/benchmarks.md, "Localization in the simulator"); 20% gives rooms and corridors.
+  // (docs/benchmarks.md, "Localization in the simulator"); 10% gives a location for each part
+  // of a room a stop's look-around sees (20% gave half as many views per location, and the HMM
+  // trailed the robot more).
   vision::ViewMapConfig view_map = [] {
     vision::ViewMapConfig c;
-    c.partition.min_matched_fraction = 0.2;
+    c.partition.min_matched_fraction = 0.1;
     return c;
   }();
   vision::SiftConfig sift;

@@ -251,9 +251,6 @@ ScavengeMissionConfig::ScavengeMissionConfig() {
   camera.height_px = 480;
   agent.navigation.tracker.reference_speed_mps = 0.3;  // the ER1 is slower than a Pioneer
   agent.navigation.tracker.max_speed_mps = 0.3;
-  // The plan grown by the footprint (0.25 m) and 0.1 m more: the tracker cuts corners a little
-  // when it turns, and with no margin a robot in the office hit a wall's corner.
-  agent.navigation.robot_radius_m = robot.footprint_radius_m + 0.1;
 }
 
 bool ScavengeMissionConfig::isValid(std::string* error) const {
