@@ -34,7 +34,7 @@ bool VisualLocalizerConfig::isValid(std::string* error) const {
     return false;
   if (fix_views < 1 || min_view_matches < 4) return fail("fix_views >= 1, min_view_matches >= 4");
   for (const double sigma : {start_sigma_m, start_sigma_rad, image_noise, min_bearing_sigma_rad,
-                             near_view_sigma_m, heading_sigma_rad, gate_sigma})
+                             heading_sigma_rad, gate_sigma})
     if (!(sigma > 0.0)) return fail("sigmas, the image noise and the gate must be > 0");
   for (const double growth : {sigma_m_per_m, sigma_rad_per_m, sigma_rad_per_rad})
     if (!(growth >= 0.0)) return fail("the prediction's growth must be >= 0");
@@ -137,18 +137,9 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
       ++step.outliers;
       continue;
     }
-    if (!r.motion.translation_observable) {  // no parallax: at the view
-      const Eigen::Matrix2d S =
-          P_xy + std::pow(config_.near_view_sigma_m, 2) * Eigen::Matrix2d::Identity();
-      const Eigen::Vector2d innovation = centre - prior;
-      if (innovation.dot(S.inverse() * innovation) > gate2) {
-        ++step.outliers;
-        continue;
-      }
-      const double w = 1.0 / std::pow(config_.near_view_sigma_m, 2);
-      information += w * Eigen::Matrix2d::Identity();
-      b += w * centre;
-    } else {
+    // No parallax: the robot may stand at the view or see only far points (down a corridor),
+    // so the view gives the heading alone.
+    if (r.motion.translation_observable) {
       const Vec3d d = r.motion.secondCentreDirectionInFirst();
       const Eigen::Vector2d direction = (d.x() * right + d.z() * forward).normalized();
       const Eigen::Vector2d normal(-direction.y(), direction.x());

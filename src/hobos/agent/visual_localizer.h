@@ -8,13 +8,14 @@
 // The essential matrix gives the turn from a view and the direction, not the length, of the
 // displacement. So the position comes from several views of the HMM's location at once: each
 // view's recorded pose and the direction give a ray the robot stands on (a view from which no
-// translation shows puts the robot at the view), and the heading is the view's heading plus
-// the turn. (The paper gives none of this; Kosecka et al. 2005, which it follows, use the best
-// view alone.) These are measurements of a small Kalman filter whose prediction is the
-// odometry: its uncertainty grows with the distance driven, each ray's with its range and the
-// inverse of the image motion it rests on (a short baseline gives a poor direction). A ray or
-// heading more than gate_sigma standard deviations from the prediction is an outlier (the
-// HMM in a wrong location, a view of a place that looks alike) and is dropped.
+// translation shows gives the heading alone: the robot may stand at it, or see only far
+// points), and the heading is the view's heading plus the turn. (The paper gives none of this;
+// Kosecka et al. 2005, which it follows, use the best view alone.) These are measurements of a
+// small Kalman filter whose prediction is the odometry: its uncertainty grows with the distance
+// driven, each ray's with its range and the inverse of the image motion it rests on (a short
+// baseline gives a poor direction). A ray or heading more than gate_sigma standard deviations from
+// the prediction is an outlier (the HMM in a wrong location, a view of a place that looks alike)
+// and is dropped.
 
 #include <memory>
 #include <optional>
@@ -45,7 +46,6 @@ struct VisualLocalizerConfig {
   // A ray's direction: image_noise / (median image motion), at least min_bearing_sigma_rad.
   double image_noise = 0.003;  // normalized image units (~2 px at 640 px and 60 deg)
   double min_bearing_sigma_rad = 0.02;
-  double near_view_sigma_m = 0.1;   // no parallax: the robot is at the view
   double heading_sigma_rad = 0.03;  // per view
   double gate_sigma = 3.0;
 
