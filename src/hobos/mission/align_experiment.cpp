@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "hobos/core/median.h"
 #include "hobos/mission/sim_outputs.h"
 
 namespace hobos::mission {
@@ -12,13 +13,6 @@ std::size_t patchesIn(const SimMissionResult& result) {
   std::size_t n = 0;
   for (const RobotRun& run : result.robots) n += run.map->privateMap().size();
   return n;
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 
+#include "hobos/core/median.h"
 #include "hobos/mission/scavenge_outputs.h"
 
 namespace hobos::mission {
@@ -41,13 +42,6 @@ ScavengeRunSummary summarize(const ScavengeMissionResult& r, int robots, std::ui
   s.wall_time_s = r.wall_time_s;
   s.end_reason = r.end_reason;
   return s;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
