@@ -70,6 +70,16 @@ sim::Pose2d VisualLocalizer::pose(const sim::Pose2d& odometry) const {
 LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
                                           const sim::Pose2d& odometry) {
   LocalizationStep step;
+  // Prediction: the estimate follows the odometry, its uncertainty grows with the motion.
+  if (last_odometry_) {
+    const sim::Pose2d delta = sim::between(*last_odometry_, odometry);
+    const double metres = std::hypot(delta.x_m, delta.y_m);
+    P_(0, 0) += std::pow(config_.sigma_m_per_m * metres, 2);
+    P_(1, 1) += std::pow(config_.sigma_m_per_m * metres, 2);
+    P_(2, 2) += std::pow(
+        config_.sigma_rad_per_m * metres + config_.sigma_rad_per_rad * std::abs(delta.yaw_rad), 2);
+  }
+  last_odometry_ = odometry;
   const vision::ImageFeatures query = vision::strongestKeypoints(image, config_.query_keys);
   const vision::ViewMapCorrespondences c = index_.match(query);
   step.location = hmm_.update(c.location_matches);  // Eqs. (1)-(3)
@@ -85,16 +95,6 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
   });
   if (int(views.size()) > config_.fix_views) views.resize(std::size_t(config_.fix_views));
 
-  // Prediction: the estimate follows the odometry, its uncertainty grows with the motion.
-  if (last_odometry_) {
-    const sim::Pose2d delta = sim::between(*last_odometry_, odometry);
-    const double metres = std::hypot(delta.x_m, delta.y_m);
-    P_(0, 0) += std::pow(config_.sigma_m_per_m * metres, 2);
-    P_(1, 1) += std::pow(config_.sigma_m_per_m * metres, 2);
-    P_(2, 2) += std::pow(
-        config_.sigma_rad_per_m * metres + config_.sigma_rad_per_rad * std::abs(delta.yaw_rad), 2);
-  }
-  last_odometry_ = odometry;
   const sim::Pose2d predicted = pose(odometry);
 
   // The camera's centre predicted, and the camera's heading on the robot.
@@ -108,7 +108,7 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
   const double predicted_camera_yaw = predicted.yaw_rad + camera_yaw_in_robot;
   const double gate2 = config_.gate_sigma * config_.gate_sigma;
 
-  // The update in information form: the prior plus every ray and view point the gate keeps.
+  // The update in information form: the prior plus every ray the gate keeps.
   Eigen::Matrix2d information = P_xy.inverse();
   Eigen::Vector2d b = information * prior;
   double yaw_information = 0.0, yaw_weighted = 0.0;  // headings, as offsets from the prediction
