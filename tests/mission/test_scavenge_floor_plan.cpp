@@ -32,15 +32,8 @@ Aabb sliceBox(const sim::World& world) {
 
 // The deployment squares as a map_server map (free or occupied), at their own resolution.
 io::MapServerMap squaresAsMap(const ScavengeFloorPlan& plan) {
-  io::MapServerMap map;
-  map.width = plan.squares.width();
-  map.height = plan.squares.height();
-  map.resolution_m = plan.square_m;
-  map.origin_x_m = plan.squares_origin_x_m;
-  map.origin_y_m = plan.squares_origin_y_m;
-  for (int s = 0; s < plan.squares.size(); ++s)
-    map.cells.push_back(plan.squares.isFree(s) ? io::kMapFree : io::kMapOccupied);
-  return map;
+  return squaresAsMapServer(plan.squares, plan.square_m, plan.squares_origin_x_m,
+                            plan.squares_origin_y_m);
 }
 
 // D* Lite's grid as a map_server map, at its own resolution.

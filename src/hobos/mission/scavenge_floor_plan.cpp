@@ -173,4 +173,17 @@ ScavengeFloorPlan scavengeFloorPlan(const sim::World& world, const Aabb& slice_b
   return out;
 }
 
+io::MapServerMap squaresAsMapServer(const deploy::FloorPlan& squares, double square_m,
+                                    double origin_x_m, double origin_y_m) {
+  io::MapServerMap map;
+  map.width = squares.width();
+  map.height = squares.height();
+  map.resolution_m = square_m;
+  map.origin_x_m = origin_x_m;
+  map.origin_y_m = origin_y_m;
+  for (int s = 0; s < squares.size(); ++s)
+    map.cells.push_back(squares.isFree(s) ? io::kMapFree : io::kMapOccupied);
+  return map;
+}
+
 }  // namespace hobos::mission

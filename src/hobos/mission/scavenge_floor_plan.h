@@ -57,4 +57,9 @@ struct ScavengeFloorPlan {
 [[nodiscard]] ScavengeFloorPlan scavengeFloorPlan(const sim::World& world, const Aabb& slice_box,
                                                   const ScavengeMissionConfig& config);
 
+// Deployment squares as a map_server map (free or occupied), at their own resolution, with the
+// world position of square (0, 0)'s corner.
+[[nodiscard]] io::MapServerMap squaresAsMapServer(const deploy::FloorPlan& squares, double square_m,
+                                                  double origin_x_m, double origin_y_m);
+
 }  // namespace hobos::mission

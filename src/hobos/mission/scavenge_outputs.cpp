@@ -8,6 +8,7 @@
 #include "hobos/io/image_file.h"
 #include "hobos/io/map_server_file.h"
 #include "hobos/io/trajectory_file.h"
+#include "hobos/mission/scavenge_floor_plan.h"
 
 namespace hobos::mission {
 
@@ -173,15 +174,9 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   io::writeFileAtomically(dir / "metrics.json",
                           [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
   // The plan the robots were given, as map_server reads it.
-  io::MapServerMap map;
-  map.width = result.floor_plan.width();
-  map.height = result.floor_plan.height();
-  map.resolution_m = config.plan_square_m;
-  map.origin_x_m = result.plan_origin_x_m;
-  map.origin_y_m = result.plan_origin_y_m;
-  for (int s = 0; s < result.floor_plan.size(); ++s)
-    map.cells.push_back(result.floor_plan.isFree(s) ? io::kMapFree : io::kMapOccupied);
-  io::writeMapServer(dir / "floor_plan.yaml", map);
+  io::writeMapServer(dir / "floor_plan.yaml",
+                     squaresAsMapServer(result.floor_plan, config.plan_square_m,
+                                        result.plan_origin_x_m, result.plan_origin_y_m));
   // Each square as 8 x 8 pixels, to be seen.
   const sim::ColorImage squares = regionsImage(result, config.plan_square_m);
   constexpr int kZoom = 8;
