@@ -162,9 +162,14 @@ TEST_F(PublicManager, NewKeyCreatesKnownKeyUpdatesAndWeightsCombine) {
   ASSERT_EQ(robot_b.publicMap().size(), 1u);
   const std::uint64_t sent = patch_a.tsdf.generation();
 
-  integrate(robot_a, slidingPose(0.25));
-  const auto second = encodePatchUpdate(makePatchUpdate(patch_a, sent));
-  EXPECT_LT(second.size(), encodePatchUpdate(makePatchUpdate(patch_a, 0)).size());
+  // Turned 50 degrees, the camera sees mostly new wall: only the blocks it touched travel.
+  integrate(robot_a, slidingPose(0.0, 50.0 * M_PI / 180.0));
+  const PatchUpdate delta = makePatchUpdate(patch_a, sent);
+  const PatchUpdate full = makePatchUpdate(patch_a, 0);
+  const std::size_t untouched = full.delta.blocks.size() - delta.delta.blocks.size();
+  EXPECT_GT(untouched, full.delta.blocks.size() / 4) << full.delta.blocks.size();
+  const auto second = encodePatchUpdate(delta);
+  EXPECT_LT(second.size(), encodePatchUpdate(full).size());
   robot_b.publicMap().apply(second, "from robot 1");
   ASSERT_EQ(robot_b.publicMap().size(), 1u);
   const Patch& copy = *robot_b.publicMap().find({1, 0});
