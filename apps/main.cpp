@@ -600,9 +600,9 @@ int runScavenge(const ScavengeOptions& o) {
                   run.image_times.sift_s / n, run.image_times.localization_s / n,
                   run.image_times.recognition_s / n);
     }
-    std::printf("%s: region of %.0f m2, %zu/%zu stops, %.1f m driven, %zu repairs%s\n",
+    std::printf("%s: region of %.0f m2, %zu/%zu stops, %.1f m driven, %zu repairs, %zu bumps%s\n",
                 run.name.c_str(), run.region_squares * config.plan_square_m * config.plan_square_m,
-                run.stops_reached, run.tour_world.size(), run.distance_m, run.replans,
+                run.stops_reached, run.tour_world.size(), run.distance_m, run.replans, run.bumps,
                 run.done_reason.empty() ? "" : (", " + run.done_reason).c_str());
   }
   std::printf("%s after %.1f s; %.1f s wall time; wrote %s/metrics.json\n",

@@ -1,6 +1,6 @@
 // The scavenger robot's navigation: from stop to stop with D* Lite on the floor plan, round an
 // obstacle the plan does not show (sensed by its infrared pair, in the simulator), looking
-// round at each stop, never touching anything.
+// round at each stop, never touching anything; round one its sensors miss, by its bumper.
 
 #include <gtest/gtest.h>
 
@@ -31,16 +31,18 @@ plan::GridMap roomPlan() {
 
 struct DriveResult {
   std::size_t reached = 0, skipped = 0, sensed = 0, replans = 0;
-  bool collided = false;
+  std::size_t bumps = 0;
   double closest_to_obstacle_m = 1e9;
   double time_s = 0.0;
 };
 
 // Drives the simulated robot with the navigator until done (or 200 s); the world has the
-// room's walls and, if given, a column of radius 0.3 m the plan does not show.
-DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen::Vector2d> column) {
+// room's walls and, if given, a column of radius 0.3 m and a crate the plan does not show.
+DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen::Vector2d> column,
+                  std::optional<sim::WorldMesh> crate = std::nullopt) {
   sim::WorldMesh world = sim::boxMesh(Vec3d(0.05, 0.05, 0), Vec3d(7.95, 3.95, 1.5), "room", true);
   if (column) world.append(sim::cylinderMesh(Vec3d(column->x(), column->y(), 0), 0.3, 1.5, "col"));
+  if (crate) world.append(*crate);
   const sim::RayCaster caster(world);
   sim::DiffDriveConfig body;
   sim::DiffDriveRobot robot(body, {0.8, 2.0, 0.0});
@@ -58,7 +60,9 @@ DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen
       readings.push_back({s.config().T_robot_sensor, s.read(caster, robot.T_world_base(), tick)});
     const sim::Velocity v = navigator.step(run.time_s, robot.pose(), readings);
     const sim::StepResult step = robot.step(dt, v, caster);
-    run.collided = run.collided || step.collided;
+    if (step.collided)
+      navigator.onBump(run.time_s, robot.pose(),
+                       robot.T_world_base().inverse() * step.contact_point_world);
     if (column)
       run.closest_to_obstacle_m =
           std::min(run.closest_to_obstacle_m,
@@ -68,6 +72,7 @@ DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen
   run.skipped = navigator.stopsSkipped();
   run.sensed = navigator.cellsSensed();
   run.replans = navigator.replans();
+  run.bumps = navigator.bumps();
   return run;
 }
 
@@ -76,7 +81,7 @@ TEST(StopNavigator, VisitsEveryStopAndLooksRound) {
   std::printf("  %zu stops in %.1f s\n", run.reached, run.time_s);
   EXPECT_EQ(run.reached, 3U);
   EXPECT_EQ(run.skipped, 0U);
-  EXPECT_FALSE(run.collided);
+  EXPECT_EQ(run.bumps, 0U);
   EXPECT_LT(run.time_s, 120.0);
 }
 
@@ -86,10 +91,23 @@ TEST(StopNavigator, GoesRoundAnObstacleThePlanDoesNotShow) {
   std::printf("  reached %zu in %.1f s, %zu cells sensed, %zu repairs, %.2f m from it at least\n",
               run.reached, run.time_s, run.sensed, run.replans, run.closest_to_obstacle_m);
   EXPECT_EQ(run.reached, 1U);
-  EXPECT_FALSE(run.collided);
+  EXPECT_EQ(run.bumps, 0U);
   EXPECT_GT(run.sensed, 0U);
   EXPECT_GT(run.replans, 0U);
   EXPECT_GT(run.closest_to_obstacle_m, 0.05);
+}
+
+TEST(StopNavigator, BacksOffFromWhatItBumpsAndGoesRound) {
+  // A crate 7 cm high, below the infrared beams (10 cm), across the straight line to the stop.
+  const sim::WorldMesh crate =
+      sim::boxMesh(Vec3d(3.3, 1.4, 0.0), Vec3d(3.7, 2.6, 0.07), "crate", false);
+  const DriveResult run = drive({{6.5, 2.0}}, std::nullopt, crate);
+  std::printf("  reached %zu in %.1f s, %zu bumps, %zu repairs\n", run.reached, run.time_s,
+              run.bumps, run.replans);
+  EXPECT_EQ(run.reached, 1U);
+  EXPECT_EQ(run.skipped, 0U);
+  EXPECT_GE(run.bumps, 1U);
+  EXPECT_GE(run.replans, 1U);
 }
 
 TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAreRefused) {

@@ -259,7 +259,7 @@ TEST(ScavengeFloorPlan, AMissionOnAPlanThatIsWrongBothWays) {
     std::printf("  %s: region %d (%d squares), %zu/%zu stops, %zu skipped, %.1f m, %zu repairs\n",
                 run.name.c_str(), run.region, run.region_squares, run.stops_reached,
                 run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
-    EXPECT_FALSE(run.collided) << run.name;
+    EXPECT_EQ(run.bumps, 0u) << run.name;
     repairs += run.replans;
   }
   // The deployment squares follow the plan: the extra wall is blocked, the pillar free.

@@ -43,7 +43,7 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
                 run.localization.rmse_m, run.odometry_localization.rmse_m);
   EXPECT_TRUE(r.deployment.contiguous);
   EXPECT_NE(r.robots[0].region, r.robots[1].region);
-  for (const ScavengerRun& run : r.robots) EXPECT_FALSE(run.collided) << run.name;
+  for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.bumps, 0u) << run.name;
   for (const ObjectReport& o : r.objects) {
     EXPECT_TRUE(o.found) << o.name;
     EXPECT_LT(o.error_m, 1.0) << o.name;

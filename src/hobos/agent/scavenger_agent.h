@@ -61,6 +61,10 @@ class ScavengerAgent {
 
   void onOdometry(double time_s, const sim::Pose2d& pose, double floor_z_m = 0.0);
   void onRanges(std::vector<RangeReading> readings) { readings_ = std::move(readings); }
+  // The bumper touched something at `contact_robot` (robot frame).
+  void onBump(double time_s, const Vec3d& contact_robot) {
+    navigator_.onBump(time_s, pose(), contact_robot);
+  }
   // A camera image taken at the last odometry pose.
   void onImage(double time_s, const vision::GreyImage& image, const PinholeIntrinsics& intrinsics);
   // Another robot found this object (HOBOSnet's objects found).

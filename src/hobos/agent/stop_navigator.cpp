@@ -1,5 +1,6 @@
 #include "hobos/agent/stop_navigator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hobos/core/error.h"
@@ -23,6 +24,9 @@ bool StopNavigatorConfig::isValid(std::string* error) const {
   if (!(stop_tolerance_m > 0.0)) return fail("stop_tolerance_m must be > 0");
   if (!(ir_halt_m >= 0.0 && ir_block_m >= ir_halt_m)) return fail("0 <= ir_halt_m <= ir_block_m");
   if (!(block_memory_s > 0.0)) return fail("block_memory_s must be > 0");
+  if (!(bump_memory_s > 0.0)) return fail("bump_memory_s must be > 0");
+  if (!(bump_back_off_m >= 0.0)) return fail("bump_back_off_m must be >= 0");
+  if (!(bump_back_off_mps > 0.0)) return fail("bump_back_off_mps must be > 0");
   if (max_plan_failures < 1) return fail("max_plan_failures must be >= 1");
   if (!(retry_after_s >= 0.0)) return fail("retry_after_s must be >= 0");
   if (!(stall_timeout_s > 0.0)) return fail("stall_timeout_s must be > 0");
@@ -115,32 +119,58 @@ void StopNavigator::setCells(plan::Cell center, bool blocked,
     }
 }
 
+void StopNavigator::markHit(double forget_at_s, const Vec3d& hit_world,
+                            std::vector<plan::CellChange>* changes) {
+  const auto cell = planner_->map().cellAt(hit_world.x(), hit_world.y());
+  if (!cell) return;
+  const int index = planner_->map().index(*cell);
+  const auto [it, fresh] = sensed_.try_emplace(index, forget_at_s);
+  it->second = std::max(it->second, forget_at_s);
+  if (!fresh) return;
+  ++sensed_total_;
+  setCells(*cell, true, changes);
+}
+
 void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
                                  const std::vector<RangeReading>& readings) {
   std::vector<plan::CellChange> changes;
   const Transform T_world_robot = sim::toTransform(pose, 0.0);
   for (const RangeReading& r : readings) {
     if (!r.range_m || *r.range_m > config_.ir_block_m) continue;
-    const Transform T = T_world_robot * r.T_robot_sensor;
-    const Vec3d hit = T * Vec3d(*r.range_m, 0, 0);
-    const auto cell = planner_->map().cellAt(hit.x(), hit.y());
-    if (!cell) continue;
-    const int index = planner_->map().index(*cell);
-    const bool fresh = !sensed_.contains(index);
-    sensed_[index] = time_s;
-    if (fresh) {
-      ++sensed_total_;
-      setCells(*cell, true, &changes);
-    }
+    markHit(time_s + config_.block_memory_s,
+            T_world_robot * r.T_robot_sensor * Vec3d(*r.range_m, 0, 0), &changes);
   }
   // Marks older than the memory are forgotten: the person walked on.
   std::vector<int> old;
-  for (const auto& [index, when] : sensed_)
-    if (time_s - when > config_.block_memory_s) old.push_back(index);
+  for (const auto& [index, forget_at_s] : sensed_)
+    if (time_s > forget_at_s) old.push_back(index);
   for (const int index : old) {
     sensed_.erase(index);
     setCells(planner_->map().cell(index), false, &changes);
   }
+  repair(time_s, pose, changes);
+}
+
+void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& contact_robot) {
+  ++bumps_;
+  backing_until_s_ = time_s + config_.bump_back_off_m / config_.bump_back_off_mps;
+  // The bumper knows where on its rim it was touched, not the obstacle's extent: the marks
+  // cover the rim's tangent there, as wide as the robot.
+  const Transform T_world_robot = sim::toTransform(pose, 0.0);
+  const Vec3d radial(contact_robot.x(), contact_robot.y(), 0.0);
+  const Vec3d tangent = radial.norm() > 0.0 ? Vec3d(-radial.y(), radial.x(), 0.0).normalized()
+                                            : Vec3d::UnitY();
+  std::vector<plan::CellChange> changes;
+  const double step_m = planner_->map().resolution();
+  const int side = int(std::ceil(config_.robot_radius_m / step_m));
+  for (int k = -side; k <= side; ++k)
+    markHit(time_s + config_.bump_memory_s, T_world_robot * (contact_robot + k * step_m * tangent),
+            &changes);
+  repair(time_s, pose, changes);
+}
+
+void StopNavigator::repair(double time_s, const sim::Pose2d& pose,
+                           const std::vector<plan::CellChange>& changes) {
   if (changes.empty()) return;
   if (!planned_) {
     for (const plan::CellChange& c : changes) planner_->updateCell(c);
@@ -163,6 +193,7 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
                                   const std::vector<RangeReading>& readings) {
   if (state_ == NavigationState::kDone) return {};
   markReadings(time_s, pose, readings);
+  if (time_s < backing_until_s_) return {-config_.bump_back_off_mps, 0.0};
   // Something right ahead: stop and turn away from the nearer side.
   for (std::size_t i = 0; i < readings.size(); ++i)
     if (readings[i].range_m && *readings[i].range_m < config_.ir_halt_m &&

@@ -4,6 +4,8 @@
 // Cells the plan does not show are free (the optimistic style); what the infrared sensors
 // meet on the way (people, furniture not on the plan) is marked blocked, and D* Lite repairs
 // the path instead of planning anew. People walk on, so a mark is forgotten after a while.
+// When its bumper touches something (a door jamb missed because the pose has drifted), it
+// backs off, marks the cell it touched and repairs the path the same way.
 // At each stop the robot turns once on the spot, so that its camera sees all round. A stop
 // it cannot reach (after max_plan_failures plans, or no progress for stall_timeout_s) is
 // skipped.
@@ -29,6 +31,9 @@ struct StopNavigatorConfig {
   double ir_block_m = 0.6;        // readings closer than this mark the cell they hit
   double ir_halt_m = 0.25;        // closer than this: stop and turn away from it
   double block_memory_s = 8.0;    // a sensed mark is forgotten after this long
+  double bump_memory_s = 60.0;    // ... and a bump's: what the sensors miss is seldom a person
+  double bump_back_off_m = 0.15;  // after a bump the robot reverses this far ...
+  double bump_back_off_mps = 0.1;  // ... at this speed
   int max_plan_failures = 3;
   double retry_after_s = 2.0;  // a failed plan is tried again after this long (people move)
   double stall_timeout_s = 30.0;
@@ -54,6 +59,8 @@ class StopNavigator {
   // The velocity until the next call, from the pose and the latest readings.
   [[nodiscard]] sim::Velocity step(double time_s, const sim::Pose2d& pose,
                                    const std::vector<RangeReading>& readings);
+  // The bumper touched something at `contact_robot` (robot frame) when the robot was at `pose`.
+  void onBump(double time_s, const sim::Pose2d& pose, const Vec3d& contact_robot);
 
   [[nodiscard]] NavigationState state() const { return state_; }
   [[nodiscard]] bool done() const { return state_ == NavigationState::kDone; }
@@ -61,6 +68,7 @@ class StopNavigator {
   [[nodiscard]] std::size_t stopsSkipped() const { return skipped_; }
   [[nodiscard]] std::size_t replans() const { return replans_; }
   [[nodiscard]] std::size_t cellsSensed() const { return sensed_total_; }
+  [[nodiscard]] std::size_t bumps() const { return bumps_; }
   // The path being followed (world x, y), empty when none.
   [[nodiscard]] const std::vector<Vec3d>& path() const { return path_; }
   [[nodiscard]] const plan::GridMap& map() const { return planner_->map(); }
@@ -72,7 +80,10 @@ class StopNavigator {
   void nextStop(bool reached);
   void markReadings(double time_s, const sim::Pose2d& pose,
                     const std::vector<RangeReading>& readings);
-  void forgetOld(double time_s);
+  // Marks the cell under `hit_world` as blocked until forget_at_s (or later, if marked so).
+  void markHit(double forget_at_s, const Vec3d& hit_world, std::vector<plan::CellChange>* changes);
+  // D* Lite's repair for these changes, from the robot's cell.
+  void repair(double time_s, const sim::Pose2d& pose, const std::vector<plan::CellChange>& changes);
   void setCells(plan::Cell center, bool blocked, std::vector<plan::CellChange>* changes);
 
   StopNavigatorConfig config_;
@@ -80,14 +91,15 @@ class StopNavigator {
   std::unique_ptr<plan::DStarLite> planner_;
   plan::PathTracker tracker_;
   std::vector<Eigen::Vector2d> stops_;
-  std::size_t next_ = 0, reached_ = 0, skipped_ = 0, replans_ = 0, sensed_total_ = 0;
+  std::size_t next_ = 0, reached_ = 0, skipped_ = 0, replans_ = 0, sensed_total_ = 0, bumps_ = 0;
   NavigationState state_ = NavigationState::kDriving;
   bool planned_ = false;
   int failures_ = 0;
   double failed_at_s_ = -1e300;
   double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
   double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
-  std::map<int, double> sensed_;  // cell index -> when it was last sensed blocked
+  double backing_until_s_ = -1e300;
+  std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten
   std::vector<Vec3d> path_;
 };
 

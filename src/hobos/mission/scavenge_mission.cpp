@@ -509,7 +509,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
       run.true_trajectory.push_back({now, r.body.T_world_base()});
       run.estimated_trajectory.push_back({now, sim::toTransform(r.agent->pose(), z)});
       run.odometry_trajectory.push_back({now, r.odometry.T_world_robot(z)});
-      const sim::Velocity command = run.collided ? sim::Velocity{} : r.agent->step(now);
+      const sim::Velocity command = r.agent->step(now);
       for (const agent::ObjectSighting& s : r.agent->takeSightings()) {
         run.sightings.push_back(s);
         network.transport().node(i).reportObjectFound(net::ObjectId(s.object), s.position_world);
@@ -525,11 +525,14 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
           progress({ScavengePhase::kHunt, now, config.robots, config.robots, found,
                     int(result.objects.size())});
       }
-      all_done = all_done && (r.agent->done() || run.collided);
+      all_done = all_done && r.agent->done();
       const sim::StepResult step = r.body.step(dt, command, caster);
       r.odometry.update(step.delta);
       run.distance_m += step.distance_m;
-      run.collided = run.collided || step.collided;
+      if (step.collided) {  // the bumper: the robot stopped at the contact
+        ++run.bumps;
+        r.agent->onBump(now, r.body.T_world_base().inverse() * step.contact_point_world);
+      }
     }
     if (state_rate.due(clock.tick()))
       for (std::size_t i = 0; i < n; ++i) {

@@ -109,7 +109,7 @@ struct ScavengerRun {
   std::size_t images = 0;
   agent::ScavengerAgent::ImageTimes image_times;  // wall time: SIFT, localization, recognition
   double distance_m = 0.0;
-  bool collided = false;
+  std::size_t bumps = 0;  // times the robot touched geometry (then backed off and replanned)
   std::string done_reason;
   std::vector<agent::ObjectSighting> sightings;  // what this robot recognized itself
   std::size_t objects_known = 0;                 // by itself and from the fleet, at the end

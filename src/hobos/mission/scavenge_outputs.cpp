@@ -103,7 +103,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
          {"distance_m", run.distance_m},
          {"replans", run.replans},
          {"cells_sensed", run.cells_sensed},
-         {"collided", run.collided},
+         {"bumps", run.bumps},
          {"stopped_because", run.done_reason},
          {"objects_recognized", run.sightings.size()},
          {"objects_known_at_end", run.objects_known},
