@@ -110,6 +110,28 @@ TEST(StopNavigator, BacksOffFromWhatItBumpsAndGoesRound) {
   EXPECT_GE(run.replans, 1U);
 }
 
+TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {
+  StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
+  const auto pair = sim::hobosInfraredPair();
+  auto readings = [&](double left_m, double right_m) {
+    return std::vector<RangeReading>{{pair[0].T_robot_sensor, left_m},
+                                     {pair[1].T_robot_sensor, right_m}};
+  };
+  const sim::Pose2d pose{0.8, 2.0, 0.0};
+  const sim::Velocity first = navigator.step(0.0, pose, readings(0.20, 0.22));
+  EXPECT_EQ(first.v_mps, 0.0);
+  EXPECT_LT(first.w_rps, 0.0);  // away from the nearer, left, sensor
+  // Turning, the right sensor comes nearer: it goes on turning the same way.
+  for (int i = 1; i <= 10; ++i) {
+    const sim::Velocity v =
+        navigator.step(0.05 * i, pose, i % 2 ? readings(0.22, 0.20) : readings(0.20, 0.22));
+    EXPECT_EQ(v.w_rps, first.w_rps) << i;
+  }
+  // Clear: the next obstacle chooses afresh.
+  (void)navigator.step(0.6, pose, readings(1.0, 1.0));
+  EXPECT_GT(navigator.step(0.65, pose, readings(0.22, 0.20)).w_rps, 0.0);
+}
+
 TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAreRefused) {
   const DriveResult run = drive({{7.99, 2.0}}, std::nullopt);
   EXPECT_EQ(run.reached, 1U);

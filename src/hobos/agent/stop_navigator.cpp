@@ -194,13 +194,6 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   if (state_ == NavigationState::kDone) return {};
   markReadings(time_s, pose, readings);
   if (time_s < backing_until_s_) return {-config_.bump_back_off_mps, 0.0};
-  // Something right ahead: stop and turn away from the nearer side.
-  for (std::size_t i = 0; i < readings.size(); ++i)
-    if (readings[i].range_m && *readings[i].range_m < config_.ir_halt_m &&
-        state_ == NavigationState::kDriving) {
-      const double side = readings[i].T_robot_sensor.translation().y();
-      return {0.0, side >= 0.0 ? -config_.look_turn_rate_rps : config_.look_turn_rate_rps};
-    }
   if (state_ == NavigationState::kLooking) {
     turned_rad_ += std::abs(sim::wrapAngle(pose.yaw_rad - last_yaw_rad_));
     last_yaw_rad_ = pose.yaw_rad;
@@ -217,6 +210,19 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   } else if (time_s - progress_time_s_ > config_.stall_timeout_s) {
     nextStop(false);
     return {};
+  }
+  // Something right ahead: stop and turn away from the nearer side, and keep turning that way
+  // until nothing is: facing a corner, both sensors see a wall, and choosing the nearer side
+  // afresh each step turned the robot back and forth for ever.
+  const RangeReading* nearest = nullptr;
+  for (const RangeReading& r : readings)
+    if (r.range_m && *r.range_m < config_.ir_halt_m && (!nearest || *r.range_m < *nearest->range_m))
+      nearest = &r;
+  if (!nearest) {
+    halt_turn_sign_ = 0;
+  } else {
+    if (halt_turn_sign_ == 0) halt_turn_sign_ = nearest->T_robot_sensor.translation().y() >= 0.0 ? -1 : 1;
+    return {0.0, halt_turn_sign_ * config_.look_turn_rate_rps};
   }
   if (!planned_) {
     if (time_s - failed_at_s_ < config_.retry_after_s) return {};

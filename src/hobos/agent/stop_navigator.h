@@ -99,6 +99,7 @@ class StopNavigator {
   double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
   double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
   double backing_until_s_ = -1e300;
+  int halt_turn_sign_ = 0;  // the way it turns from what the infrared sees (0: nothing close)
   std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten
   std::vector<Vec3d> path_;
 };
