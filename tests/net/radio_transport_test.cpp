@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 
 #include "hobos/core/error.h"
 #include "net/test_key.h"
@@ -212,6 +213,49 @@ TEST(RadioTransportTest, WhatIsMadeWhileApartArrivesOnceAfterTheRobotsMeetAgain)
   // Positions sent into the broken link before the connection expired were lost.
   EXPECT_GT(radio.traffic(0).frames_lost, 0u);
   EXPECT_EQ(radio.node(1).stats().fleet_duplicates, 0u);
+}
+
+TEST(RadioTransportTest, EveryVersionOfABusyItemArrivesOnceAndInOrder) {
+  // The distributed deployment's load: each of 3 robots publishes a new version of one item
+  // 3 times a second on average (200 B to 4 kB, one or several packets) among small payloads,
+  // for 200 s. Every robot must receive every other robot's versions, once, in order.
+  const std::size_t n = 3;
+  NetConfig config;
+  config.tick_budget_bytes = std::numeric_limits<std::size_t>::max() / 2;  // as on ideal links
+  IdealRadioLinks links;
+  RadioTransport transport(RadioTransportConfig{}, makeNodes(n, config), links);
+  constexpr std::uint32_t kItem = 0xC000'0000;
+  std::vector<std::uint32_t> published(n, 0);
+  std::vector<std::vector<FleetItemKey>> received(n);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> draw(0.0, 1.0);
+  std::uniform_int_distribution<int> size(200, 4000);
+  for (int k = 0; k <= 2200; ++k) {
+    const double t = 0.1 * k;
+    transport.advanceTo(t);
+    for (std::size_t i = 0; i < n; ++i)
+      for (const NetAction& a : transport.takeDelivered(i))
+        if (const auto* item = std::get_if<DeliverFleetItem>(&a)) received[i].push_back(item->key);
+    for (std::size_t i = 0; i < n && t < 200.0; ++i) {
+      if (draw(rng) < 0.3)
+        ASSERT_TRUE(transport.node(i).publishFleetItem(
+            kItem, ++published[i], std::vector<std::uint8_t>(std::size_t(size(rng)), 1)));
+      if (draw(rng) < 0.3)
+        transport.handle(i, transport.node(i).sendPayload(RobotId((i + 1) % n), {2, 3}, t), t);
+    }
+    transport.tick(t);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<FleetItemKey> expected;  // by origin, then version: the order of arrival
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::uint32_t v = 1; v <= published[j] && j != i; ++v)
+        expected.push_back({RobotId(j), kItem, v});
+    std::vector<FleetItemKey> by_origin = received[i];
+    std::stable_sort(by_origin.begin(), by_origin.end(),
+                     [](const FleetItemKey& a, const FleetItemKey& b) { return a.origin < b.origin; });
+    EXPECT_EQ(by_origin, expected) << "robot " << i;
+  }
+  EXPECT_GT(published[0], 500u);
 }
 
 TEST(RadioTransportTest, BadConfigsAndDuplicateAddressesAreRefused) {
