@@ -63,6 +63,40 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.objects_known, 2U) << run.name;
 }
 
+TEST(ScavengeMission, RobotsThatDivideThePlanThemselvesFindBothObjectsByOdometry) {
+  ScavengeMissionConfig config;
+  config.robots = 2;
+  config.people = 2;
+  config.max_time_s = 400.0;
+  config.localization = ScavengeLocalization::kOdometry;
+  config.deployment_mode = DeploymentMode::kDistributed;
+  const ScavengeMissionResult r = runScavengeMission(twoRooms(), config);
+  std::printf("  agreed %d after %.1f s (%llu frames), imbalance %.3f; %s after %.1f s\n",
+              int(r.deployment_agreed), r.deployment_time_s,
+              static_cast<unsigned long long>(r.deployment_frames), r.deployment.imbalance,
+              r.end_reason.c_str(), r.sim_time_s);
+  // The robots agree over HOBOSnet before the hunt, on two contiguous regions as equal as the
+  // plan's squares allow: ceil(N / 2) against floor(N / 2).
+  EXPECT_TRUE(r.deployment_agreed);
+  EXPECT_GT(r.deployment_time_s, 0.0);
+  EXPECT_GT(r.deployment_frames, 0u);
+  EXPECT_TRUE(r.deployment.contiguous);
+  const int squares = r.floor_plan.freeCount();
+  EXPECT_DOUBLE_EQ(r.deployment.imbalance, double((squares + 1) / 2) / double(squares / 2));
+  EXPECT_NE(r.robots[0].region, r.robots[1].region);
+  for (const ObjectReport& o : r.objects) {
+    EXPECT_TRUE(o.found) << o.name;
+    EXPECT_LT(o.error_m, 1.0) << o.name;
+  }
+  EXPECT_EQ(r.end_reason, "every object found and known to every robot");
+  // By odometry alone: no first run and no view map.
+  for (const ScavengerRun& run : r.robots) {
+    EXPECT_EQ(run.first_run_s, 0.0) << run.name;
+    EXPECT_EQ(run.map_views, 0u) << run.name;
+    EXPECT_DOUBLE_EQ(run.localization.rmse_m, run.odometry_localization.rmse_m) << run.name;
+  }
+}
+
 TEST(ScavengeMission, WorldsWithoutObjectsOrStartsAreRefused) {
   ScavengeMissionConfig config;
   config.robots = 2;
