@@ -588,11 +588,14 @@ int runScavenge(const ScavengeOptions& o) {
     if (run.localized_images > 0)
       std::printf(
           "%s: first run %.0f s, %zu views in %zu locations; HMM right in %.0f%% of %zu "
-          "images (naive %.0f%%); %.2f m RMS off (odometry alone %.2f m)\n",
+          "images, same place in %.0f%% (naive %.0f%%, %.0f%%); %.2f m RMS off (odometry alone "
+          "%.2f m)\n",
           run.name.c_str(), run.first_run_s, run.map_views, run.map_locations,
           100.0 * double(run.hmm_right) / double(run.localized_images), run.localized_images,
-          100.0 * double(run.naive_right) / double(run.localized_images), run.localization.rmse_m,
-          run.odometry_localization.rmse_m);
+          100.0 * double(run.hmm_same_place) / double(run.localized_images),
+          100.0 * double(run.naive_right) / double(run.localized_images),
+          100.0 * double(run.naive_same_place) / double(run.localized_images),
+          run.localization.rmse_m, run.odometry_localization.rmse_m);
     if (run.images > 0) {
       const double n = double(run.images);
       std::printf("%s: %zu images, %.3f s each (SIFT %.3f, localization %.3f, recognition %.3f)\n",

@@ -36,10 +36,11 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
                 run.name.c_str(), run.region, run.region_squares, run.stops_reached,
                 run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
   for (const ScavengerRun& run : r.robots)
-    std::printf("  %s: first run %.0f s, %zu views, %zu locations; HMM right %zu/%zu (naive %zu), "
-                "%zu fixes, %zu refused; %.2f m RMS off (odometry %.2f m)\n",
+    std::printf("  %s: first run %.0f s, %zu views, %zu locations; HMM right %zu/%zu, same place "
+                "%zu (naive %zu, %zu), %zu fixes, %zu refused; %.2f m RMS off (odometry %.2f m)\n",
                 run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, run.hmm_right,
-                run.localized_images, run.naive_right, run.fixes, run.fixes_refused,
+                run.localized_images, run.hmm_same_place, run.naive_right, run.naive_same_place,
+                run.fixes, run.fixes_refused,
                 run.localization.rmse_m, run.odometry_localization.rmse_m);
   EXPECT_TRUE(r.deployment.contiguous);
   EXPECT_NE(r.robots[0].region, r.robots[1].region);
@@ -56,6 +57,9 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
     EXPECT_GT(run.map_locations, 2U) << run.name;
     ASSERT_GT(run.localized_images, 20U) << run.name;
     EXPECT_GE(double(run.hmm_right), 0.7 * double(run.localized_images)) << run.name;
+    EXPECT_GE(run.hmm_same_place, run.hmm_right) << run.name;  // the right one is the same place
+    EXPECT_GE(run.naive_same_place, run.naive_right) << run.name;
+    EXPECT_LE(run.hmm_same_place, run.localized_images) << run.name;
     EXPECT_GT(run.fixes, run.localized_images / 2) << run.name;
     EXPECT_LT(run.localization.rmse_m, 0.2) << run.name;
   }

@@ -108,9 +108,10 @@ TEST_P(EachGenerator, ObjectsStandOnTheFloorInFreeSpace) {
 INSTANTIATE_TEST_SUITE_P(Worlds, EachGenerator, ::testing::ValuesIn(worldGeneratorNames()),
                          [](const auto& info) { return info.param; });
 
-TEST(WorldGenerators, NamesAreTheSixWorlds) {
-  EXPECT_EQ(worldGeneratorNames(), (std::vector<std::string>{"carpark", "storage", "office", "maze",
-                                                             "hobos_u", "hobos_holes"}));
+TEST(WorldGenerators, NamesAreTheSevenWorlds) {
+  EXPECT_EQ(worldGeneratorNames(),
+            (std::vector<std::string>{"carpark", "storage", "office", "conference", "maze",
+                                      "hobos_u", "hobos_holes"}));
 }
 
 TEST(WorldGenerators, UnknownNameListsTheValidOnes) {
@@ -126,7 +127,7 @@ TEST(WorldGenerators, UnknownNameListsTheValidOnes) {
 }
 
 TEST(WorldGenerators, SeedsChangeTheRandomWorlds) {
-  for (const std::string name : {"carpark", "storage", "office", "maze"})
+  for (const std::string name : {"carpark", "storage", "office", "conference", "maze"})
     EXPECT_FALSE(identical(generateWorld(name, 1), generateWorld(name, 2))) << name;
 }
 
@@ -141,6 +142,7 @@ TEST(WorldGenerators, FootprintsMatchThePapers) {
       {"carpark", Vec3d(0, 0, -0.2), Vec3d(22, 15, 2.7)},
       {"storage", Vec3d(0, 0, -0.2), Vec3d(50, 25, 8.2)},
       {"office", Vec3d(0, 0, -0.2), Vec3d(24, 16, 2.9)},
+      {"conference", Vec3d(0, 0, -0.2), Vec3d(14, 9, 2.9)},
       {"maze", Vec3d(-0.075, -0.075, -0.2), Vec3d(16.075, 12.075, 2.0)},
       {"hobos_u", Vec3d(-0.3, -0.3, -0.2), Vec3d(20.3, 20.3, 2.5)},
       {"hobos_holes", Vec3d(-0.3, -0.3, -0.2), Vec3d(24.3, 18.3, 2.5)},

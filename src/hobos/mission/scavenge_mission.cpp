@@ -218,30 +218,39 @@ std::vector<sim::Walker> makePeople(const sim::OccupancySlice& nav,
   return people;
 }
 
-// The right location of an image: that of the map view nearest the true camera pose, by
-// |dp| + 0.5 m per radian between the optical axes (the pose judge of docs/benchmarks.md).
-int rightLocation(const vision::ViewMap& map, const Transform& T_world_camera) {
-  int best = -1;
-  double best_cost = std::numeric_limits<double>::infinity();
+// The cost of each location for an image: that of its map view nearest the true camera pose,
+// by |dp| + 0.5 m per radian between the optical axes (the pose judge of docs/benchmarks.md).
+// The right location is the cheapest. A location within kSamePlaceCost of it shows the same
+// place: a tour that passes a spot twice gives it two locations.
+constexpr double kSamePlaceCost = 0.5;
+
+std::vector<double> locationCosts(const vision::ViewMap& map, const Transform& T_world_camera) {
+  std::vector<double> costs(std::size_t(map.locationCount()),
+                            std::numeric_limits<double>::infinity());
   for (int v = 0; v < map.viewCount(); ++v) {
     const Transform& T = *map.view(v).T_world_camera;
     const double angle =
         std::acos(std::clamp(T.linear().col(2).dot(T_world_camera.linear().col(2)), -1.0, 1.0));
-    const double cost = (T.translation() - T_world_camera.translation()).norm() + 0.5 * angle;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = v;
-    }
+    double& cost = costs[std::size_t(map.locationOf(v))];
+    cost = std::min(cost, (T.translation() - T_world_camera.translation()).norm() + 0.5 * angle);
   }
-  return best < 0 ? -1 : map.locationOf(best);
+  return costs;
 }
 
 void judgeLocalization(const vision::ViewMap& map, const agent::LocalizationStep& step,
                        const Transform& T_world_camera, ScavengerRun& run) {
-  const int right = rightLocation(map, T_world_camera);
+  const std::vector<double> costs = locationCosts(map, T_world_camera);
+  if (costs.empty()) return;
+  const auto right = int(std::min_element(costs.begin(), costs.end()) - costs.begin());
+  auto samePlace = [&](int location) {
+    return location >= 0 && location < int(costs.size()) &&
+           costs[std::size_t(location)] <= costs[std::size_t(right)] + kSamePlaceCost;
+  };
   ++run.localized_images;
   run.hmm_right += step.location.location == right;
   run.naive_right += step.naive_location == right;
+  run.hmm_same_place += samePlace(step.location.location);
+  run.naive_same_place += samePlace(step.naive_location);
 }
 
 }  // namespace

@@ -122,6 +122,9 @@ struct ScavengerRun {
   double first_run_s = 0.0, first_run_distance_m = 0.0;
   std::size_t map_views = 0, map_locations = 0;
   std::size_t localized_images = 0, hmm_right = 0, naive_right = 0, fixes = 0, fixes_refused = 0;
+  // ... and those whose location shows the same place: its nearest view within 0.5 of the
+  // right location's by that cost (a place the tour passed twice has two locations).
+  std::size_t hmm_same_place = 0, naive_same_place = 0;
   net::NetStats network;
 };
 

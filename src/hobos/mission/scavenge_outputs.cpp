@@ -127,6 +127,10 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
                                                 share(run.hmm_right, run.localized_images)},
                                                {"naive_right_location",
                                                 share(run.naive_right, run.localized_images)},
+                                               {"hmm_same_place",
+                                                share(run.hmm_same_place, run.localized_images)},
+                                               {"naive_same_place",
+                                                share(run.naive_same_place, run.localized_images)},
                                                {"fixes", run.fixes},
                                                {"fixes_refused", run.fixes_refused}}
                               : nlohmann::json(nullptr)},

@@ -465,6 +465,53 @@ World generateOffice(std::uint64_t seed) {
   return builder.take();
 }
 
+World generateConference(std::uint64_t seed) {
+  // 14 m x 9 m, 2.7 m high: the HOBOS paper's scavenger hunt in a small conference space. A
+  // hall (x < 9 m) with four tables and, through two 1.2 m doors, a poster room with three
+  // poster boards; the seed moves the doors, the tables and the boards.
+  constexpr double kLength = 14.0, kWidth = 9.0, kCeiling = 2.7;
+  constexpr double kOuterWall = 0.2, kPartitionX = 9.0, kPartition = 0.12, kDoor = 1.2;
+  WorldBuilder builder("conference");
+  builder.addFloorAndCeiling(Vec2d(0, 0), Vec2d(kLength, kWidth), kCeiling);
+  builder.addOuterWalls(Vec2d(0, 0), Vec2d(kLength, kWidth), kOuterWall, kCeiling);
+
+  Random random(seed, 1);
+  // The partition between hall and poster room, from wall to wall, with its two doors.
+  const std::array<double, 2> doors = {2.2 + random.uniform(-0.4, 0.4),
+                                       6.8 + random.uniform(-0.4, 0.4)};
+  double y = kOuterWall;
+  for (std::size_t d = 0; d <= doors.size(); ++d) {
+    const double y_end = d < doors.size() ? doors[d] - kDoor / 2 : kWidth - kOuterWall;
+    builder.addBox(Vec3d(kPartitionX, y, 0), Vec3d(kPartitionX + kPartition, y_end, kCeiling),
+                   numbered("wall_partition_", int(d)));
+    if (d < doors.size()) y = doors[d] + kDoor / 2;
+  }
+  // Tables of 1.4 m x 0.8 m, 0.75 m high, on a 2 x 2 grid of the hall.
+  int table = 0;
+  for (const double ty : {2.6, 6.4})
+    for (const double tx : {3.0, 6.3}) {
+      const Vec2d c(tx + random.uniform(-0.3, 0.3), ty + random.uniform(-0.3, 0.3));
+      builder.addBox(Vec3d(c.x() - 0.7, c.y() - 0.4, 0), Vec3d(c.x() + 0.7, c.y() + 0.4, 0.75),
+                     numbered("table_", table++));
+    }
+  // Poster boards 1.4 m wide, 1.8 m high, facing along x.
+  const std::array<double, 3> board_x = {10.6, 12.2, 10.6};
+  const std::array<double, 3> board_y = {2.4, 4.5, 6.6};
+  for (std::size_t b = 0; b < board_x.size(); ++b) {
+    const double by = board_y[b] + random.uniform(-0.3, 0.3);
+    builder.addBox(Vec3d(board_x[b], by - 0.7, 0), Vec3d(board_x[b] + 0.08, by + 0.7, 1.8),
+                   numbered("poster_board_", int(b)));
+  }
+
+  const std::vector<Vec2d> candidates = {{1.0, 1.0}, {1.0, 2.5}, {1.0, 4.5}, {1.0, 6.5},
+                                         {1.0, 8.0}, {4.6, 4.5}, {8.0, 1.0}, {8.0, 8.0}};
+  builder.addStarts(candidates, 0.0, 8);
+  Random object_random(seed, 2);
+  builder.sampleObjects(object_random, {Vec2d(0, 0), Vec2d(kLength, kWidth)}, 4);
+  builder.setExploreBox(Vec3d(0, 0, 0), Vec3d(kLength, kWidth, kCeiling));
+  return builder.take();
+}
+
 World generateMaze(std::uint64_t seed) {
   // A perfect maze on kColumns x kRows cells by a randomized depth-first search (the
   // recursive backtracker, with an explicit stack). Walls on the cell lines, merged into runs.
@@ -584,10 +631,11 @@ struct Generator {
   const char* name;
   World (*generate)(std::uint64_t);
 };
-constexpr std::array<Generator, 6> kGenerators = {{
+constexpr std::array<Generator, 7> kGenerators = {{
     {"carpark", &generateCarpark},
     {"storage", &generateStorage},
     {"office", &generateOffice},
+    {"conference", &generateConference},
     {"maze", &generateMaze},
     {"hobos_u", &generateHobosU},
     {"hobos_holes", &generateHobosHoles},
