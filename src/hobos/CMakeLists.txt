@@ -47,3 +47,6 @@ hobos_add_layer(sim DEPS hobos::core PRIVATE embree)
 hobos_add_layer(io DEPS hobos::manifold hobos::sim hobos::vision ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                 PRIVATE assimp::assimp yaml-cpp tinyxml2::tinyxml2)
 hobos_add_layer(mission DEPS hobos::io hobos::sim hobos::agent hobos::deploy hobos::net_transport PRIVATE yaml-cpp)
+# report.html embeds three.js (web/node_modules) and the page's script and style (web/).
+include(${PROJECT_SOURCE_DIR}/cmake/HobosReportAssets.cmake)
+hobos_embed_report_assets(hobos_mission)
