@@ -111,6 +111,19 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     network->transport().tick(clock.now_s());
   }
   PatchTrafficMeter patch_traffic(config.measure_whole_patches);
+  // The fleet's coverage now, and each robot's own grid and traffic.
+  const auto sampleCoverage = [&] {
+    result.coverage.push_back(coverage(clock.now_s()));
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const explore::ExplorationGrid& grid = robots[i].agent->grid();
+      RobotSample sample{clock.now_s(), double(grid.numExplored()) / double(grid.numCells())};
+      if (network) {
+        sample.bytes_sent = network->transport().node(i).stats().bytes_sent;
+        sample.bytes_received = network->transport().traffic(i).bytes_received;
+      }
+      result.robots[i].samples.push_back(sample);
+    }
+  };
   while (true) {
     const double now = clock.now_s();
     // What was sent during the last step, counted once.
@@ -196,7 +209,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     }
     clock.advance();
     if (coverage_rate.due(clock.tick()) || all_done) {
-      result.coverage.push_back(coverage(clock.now_s()));
+      sampleCoverage();
       const CoverageSample& last = result.coverage.back();
       if (progress) progress(last.time_s, config.stop_on_truth ? last.truth : last.grid);
       if ((config.stop_on_truth ? last.truth : last.grid) >= config.stop_coverage) {
@@ -213,6 +226,9 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     }
     if (clock.now_s() >= config.max_time_s) {
       result.end_reason = "time limit reached";
+      // The coverage and traffic at the end, when the last sample was earlier.
+      if (result.coverage.empty() || result.coverage.back().time_s < clock.now_s())
+        sampleCoverage();
       break;
     }
   }
@@ -234,8 +250,12 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       run.network =
           NetworkRun{network->transport().node(i).stats(), network->transport().traffic(i),
                      agent_links[i].stats(), agent_links[i].versionsWaiting()};
-    for (const agent::NbvRecord& r : a.nbvLog())
+    for (const agent::NbvRecord& r : a.nbvLog()) {
       (r.result.found ? run.views_planned : run.views_failed)++;
+      if (r.result.found)
+        run.planned_views.push_back(
+            {r.time_s, r.result.view.position_world, r.result.view.yaw_rad, r.result.view.score});
+    }
     run.mesh = a.map().mesh();
     run.alignments = a.alignments();
     if (a.config().align_patches)

@@ -81,6 +81,22 @@ struct CoverageSample {
   double truth = 0.0;  // observable cells seen, against ground truth
 };
 
+// One robot at a coverage sample (ExploreMissionConfig::coverage_period_s).
+struct RobotSample {
+  double time_s = 0.0;
+  double grid = 0.0;  // explored cells of the box in its own grid (what it saw and received)
+  // Its HOBOSnet traffic so far (0 for RadioMode::kInProcess).
+  std::uint64_t bytes_sent = 0, bytes_received = 0;
+};
+
+// A next-best view a robot chose: where it intended to go (paper 000, Section IV-D).
+struct PlannedView {
+  double time_s = 0.0;
+  Vec3d position_world = Vec3d::Zero();
+  double yaw_rad = 0.0;
+  double score = 0.0;  // J
+};
+
 struct ExplorerRun {
   std::string name;
   sim::Pose2d start;
@@ -94,6 +110,8 @@ struct ExplorerRun {
   // (the agent's plan_with_corrected_pose).
   std::vector<StampedPose> planning_trajectory;
   std::vector<double> nbv_times_s;  // wall time of each next-best-view computation
+  std::vector<PlannedView> planned_views;
+  std::vector<RobotSample> samples;  // at the mission's coverage samples
   int views_planned = 0, views_failed = 0;
   bool collided = false;
   std::string done_reason;  // empty while exploring

@@ -7,6 +7,7 @@
 #include "hobos/io/atomic_file.h"
 #include "hobos/io/ply_writer.h"
 #include "hobos/io/trajectory_file.h"
+#include "hobos/mission/explore_report.h"
 #include "hobos/mission/sim_outputs.h"
 
 namespace hobos::mission {
@@ -91,9 +92,13 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
                                        {"planning", poseError(run.planning_trajectory)},
                                        {"corrected", poseError(run.corrected_trajectory)}};
     const auto [median, max] = medianAndMax(run.nbv_times_s);
+    // What its own grid held at the end (what it saw and what it received).
+    const nlohmann::json grid_coverage =
+        run.samples.empty() ? nlohmann::json(nullptr) : nlohmann::json(run.samples.back().grid);
     all_nbv.insert(all_nbv.end(), run.nbv_times_s.begin(), run.nbv_times_s.end());
     robots.push_back({{"name", run.name},
                       {"start", {run.start.x_m, run.start.y_m, run.start.yaw_rad}},
+                      {"grid_coverage", grid_coverage},
                       {"distance_m", run.distance_m},
                       {"views_planned", run.views_planned},
                       {"views_failed", run.views_failed},
@@ -162,6 +167,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
   };
   io::writeFileAtomically(dir / "metrics.json",
                           [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  writeReportPage(dir / "report.html", exploreReportPage(result, metrics));
 }
 
 }  // namespace hobos::mission

@@ -4,7 +4,8 @@
 // coverage, ground-truth coverage) and metrics.json (time to the stop coverage, distance per
 // robot, next-best-view times, messages, why the mission ended, and with HOBOSnet each robot's
 // network traffic: frames and bytes sent in all and per minute, lost frames, airtime, fleet
-// items and positions by kind; the patch updates against whole patches).
+// items and positions by kind; the patch updates against whole patches) and report.html
+// (explore_report.h).
 
 #include <filesystem>
 
