@@ -1,0 +1,381 @@
+// report.html: a small exploration mission writes its report, headless Chromium (Debian's
+// `chromium`, background networking off, no network needed) opens it, and the page it shows
+// holds the mission's own numbers: it loads without errors, the 3-D view draws the map, the
+// plots end at the coverage and traffic metrics.json gives, the table shows every metric.
+// Also: the decimation keeps shapes within its tolerances, and bad pages are refused.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "hobos/core/error.h"
+#include "hobos/mission/explore_mission.h"
+#include "hobos/mission/explore_outputs.h"
+#include "hobos/mission/report_decimation.h"
+#include "hobos/mission/report_page.h"
+#include "hobos/sim/mesh_shapes.h"
+#include "support/temp_folder.h"
+#include "support/two_rooms.h"
+
+namespace hobos::mission {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kChromium = "/usr/bin/chromium";
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The smallest exploration of test_explore_mission.cpp (two robots, two small rooms), with
+// patch alignment for the corrected trajectories and HOBOSnet on ideal links for the traffic.
+ExploreMissionConfig smallMission() {
+  ExploreMissionConfig config;
+  config.robots = 2;
+  config.camera.width_px = 160;
+  config.camera.height_px = 128;
+  config.agent.map.voxel_size_m = 0.1f;
+  config.agent.map.integrator.truncation_m = 0.3f;
+  config.agent.visible.pixel_stride = 2;
+  config.agent.marking = explore::ViewMode::kVisibility;
+  config.agent.align_patches = true;
+  config.max_time_s = 120.0;
+  return config;
+}
+
+struct Browser {
+  int exit_code = -1;
+  std::string dom;  // --dump-dom
+  std::string log;  // its stderr, console messages among them
+};
+
+// Opens `page` in headless Chromium and dumps the DOM once the page's scripts are done.
+Browser openInChromium(const fs::path& page, const fs::path& work) {
+  const fs::path profile = work / "chromium-profile";
+  const fs::path dom = work / "dom.html", log = work / "chromium.log";
+  const std::string command =
+      std::string("timeout 45 ") + kChromium +
+      " --headless=new --no-sandbox --user-data-dir=" + profile.string() +
+      // No network: nothing in the background, and the page needs none.
+      " --disable-background-networking --disable-component-update --disable-sync"
+      " --disable-default-apps --disable-extensions --no-first-run --no-default-browser-check"
+      // WebGL without a GPU: SwiftShader through ANGLE.
+      " --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader"
+      " --window-size=1200,1800 --virtual-time-budget=10000"
+      " --enable-logging=stderr --v=0 --dump-dom file://" +
+      fs::absolute(page).string() + " > " + dom.string() + " 2> " + log.string();
+  Browser b;
+  b.exit_code = std::system(command.c_str());
+  b.dom = readText(dom);
+  b.log = readText(log);
+  return b;
+}
+
+// The attributes of the tag that starts at `at` (`<name a="b" ...>`).
+std::map<std::string, std::string> attributesAt(const std::string& html, std::size_t at) {
+  const std::size_t end = html.find('>', at);
+  const std::string tag = html.substr(at, end - at);
+  std::map<std::string, std::string> out;
+  static const std::regex attribute(R"(([A-Za-z_:][-A-Za-z0-9_:.]*)="([^"]*)\")");
+  for (auto it = std::sregex_iterator(tag.begin(), tag.end(), attribute);
+       it != std::sregex_iterator(); ++it)
+    out[(*it)[1]] = (*it)[2];
+  return out;
+}
+
+std::string unescapeHtml(std::string s) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"&lt;", "<"},
+                                 {"&gt;", ">"},
+                                 {"&quot;", "\""},
+                                 {"&nbsp;", " "},
+                                 {"&amp;", "&"}}) {
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + 1))
+      s.replace(at, from.size(), to);
+  }
+  return s;
+}
+
+// A plot as the page drew it: each series' points back in the plot's units.
+struct DrawnPlot {
+  std::map<std::string, std::vector<std::pair<double, double>>> series;  // (time_s, value)
+  double y_span = 1.0;
+};
+
+DrawnPlot drawnPlot(const std::string& html, const std::string& key) {
+  DrawnPlot plot;
+  const std::size_t named = html.find("data-plot=\"" + key + "\"");
+  if (named == std::string::npos) return plot;
+  const std::size_t svg = html.rfind("<svg", named);
+  const std::size_t end = html.find("</svg>", svg);
+  auto a = attributesAt(html, svg);
+  const double x0 = std::stod(a["data-x-min"]), x1 = std::stod(a["data-x-max"]);
+  const double y0 = std::stod(a["data-y-min"]), y1 = std::stod(a["data-y-max"]);
+  const double left = std::stod(a["data-left"]), top = std::stod(a["data-top"]);
+  const double width = std::stod(a["data-width"]), height = std::stod(a["data-height"]);
+  plot.y_span = y1 - y0;
+  for (std::size_t at = html.find("<polyline", svg); at < end;
+       at = html.find("<polyline", at + 1)) {
+    auto p = attributesAt(html, at);
+    std::istringstream points(p["points"]);
+    std::string xy;
+    auto& out = plot.series[p["data-series"]];
+    while (points >> xy) {
+      const std::size_t comma = xy.find(',');
+      const double px = std::stod(xy.substr(0, comma)), py = std::stod(xy.substr(comma + 1));
+      out.emplace_back(x0 + (px - left) / width * (x1 - x0),
+                       y0 + (top + height - py) / height * (y1 - y0));
+    }
+  }
+  return plot;
+}
+
+// The text of the table cell for metric `key`, or nullopt.
+std::optional<std::string> tableCell(const std::string& html, const std::string& key) {
+  const std::size_t at = html.find("data-key=\"" + key + "\"");
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t open = html.find('>', at) + 1;
+  return unescapeHtml(html.substr(open, html.find("</td>", open) - open));
+}
+
+// Every leaf of metrics.json, named as the page names them (a.b, a[0]).
+void flatten(const nlohmann::json& j, const std::string& path,
+             std::vector<std::pair<std::string, nlohmann::json>>& out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) flatten(v, path.empty() ? k : path + "." + k, out);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i)
+      flatten(j[i], path + "[" + std::to_string(i) + "]", out);
+  } else {
+    out.emplace_back(path, j);
+  }
+}
+
+TEST(ReportPage, ExploreReportOpensInChromiumWithTheMissionsNumbers) {
+  if (!fs::exists(kChromium))
+    GTEST_SKIP() << kChromium << " is absent: install Debian's chromium (scripts/setup does)";
+  test::TempFolder folder("report_page");
+  const sim::World world =
+      test::twoRooms({{"r1", Vec3d(1.2, 1.2, 0), M_PI}, {"r2", Vec3d(1.2, 3.8, 0), M_PI}});
+  const ExploreMissionConfig config = smallMission();
+  const ExploreMissionResult result = runExploreMission(world, config);
+  writeExploreOutputs(folder.path(), result, config);
+  const fs::path page = folder.path() / "report.html";
+  ASSERT_TRUE(fs::exists(page));
+  const nlohmann::json metrics = nlohmann::json::parse(readText(folder.path() / "metrics.json"));
+  std::printf("  mission: %s after %.1f s; report.html %.0f kB\n", result.end_reason.c_str(),
+              result.sim_time_s, double(fs::file_size(page)) / 1000.0);
+
+  const Browser browser = openInChromium(page, folder.path());
+  ASSERT_EQ(browser.exit_code, 0) << browser.log;
+  ASSERT_FALSE(browser.dom.empty()) << browser.log;
+
+  // It loaded: the page's own error list is empty, and nothing reached the console.
+  const auto root = attributesAt(browser.dom, browser.dom.find("<html"));
+  EXPECT_EQ(root.count("data-errors") ? root.at("data-errors") : "?", "0")
+      << browser.dom.substr(0, 4000);
+  EXPECT_EQ(browser.log.find(":CONSOLE"), std::string::npos) << browser.log;
+  // What the page built comes after the scripts (the embedded three.js text is not read).
+  const std::string built = browser.dom.substr(browser.dom.rfind("</script>"));
+  auto body = attributesAt(browser.dom, browser.dom.find("<body"));
+  EXPECT_EQ(body["data-status"], "ready");
+
+  // The 3-D view drew the map: a good part of the canvas is not the background.
+  ASSERT_TRUE(body.count("data-view-pixels")) << "the view did not draw";
+  const double drawn = std::stod(body["data-view-pixels"]);
+  const double total = std::stod(body["data-view-pixels-total"]);
+  std::printf("  3-D view: %.0f of %.0f pixels drawn\n", drawn, total);
+  EXPECT_GT(drawn, 0.05 * total);
+  EXPECT_LT(drawn, total);
+  EXPECT_NE(built.find("map: "), std::string::npos);  // the mesh layer's note
+
+  // Coverage: the fleet's and each robot's curves end at metrics.json's values.
+  const DrawnPlot coverage = drawnPlot(built, "coverage");
+  const double tolerance = 1e-3 * coverage.y_span;
+  ASSERT_TRUE(coverage.series.count("fleet-grid"));
+  ASSERT_EQ(coverage.series.at("fleet-grid").size(), result.coverage.size());
+  EXPECT_NEAR(coverage.series.at("fleet-grid").back().second,
+              metrics["final_grid_coverage"].get<double>(), tolerance);
+  EXPECT_NEAR(coverage.series.at("fleet-truth").back().second,
+              metrics["final_truth_coverage"].get<double>(), tolerance);
+  EXPECT_NEAR(coverage.series.at("fleet-grid").back().first, result.coverage.back().time_s, 0.1);
+  for (std::size_t k = 0; k < result.coverage.size(); ++k)
+    EXPECT_NEAR(coverage.series.at("fleet-grid")[k].second, result.coverage[k].grid, tolerance);
+  for (std::size_t i = 0; i < result.robots.size(); ++i) {
+    const std::string key = "robot-" + std::to_string(i);
+    ASSERT_TRUE(coverage.series.count(key)) << key;
+    EXPECT_NEAR(coverage.series.at(key).back().second,
+                metrics["robots"][i]["grid_coverage"].get<double>(), tolerance);
+    // A robot's grid holds what it saw and what it received: at most the fleet's.
+    EXPECT_LE(coverage.series.at(key).back().second,
+              coverage.series.at("fleet-grid").back().second + tolerance);
+  }
+
+  // Traffic: each robot's bytes sent and received end at its HOBOSnet totals.
+  const DrawnPlot traffic = drawnPlot(built, "traffic");
+  for (std::size_t i = 0; i < result.robots.size(); ++i) {
+    const nlohmann::json& network = metrics["robots"][i]["network"];
+    ASSERT_TRUE(network.is_object());
+    const std::string key = "robot-" + std::to_string(i);
+    ASSERT_TRUE(traffic.series.count(key + "-sent")) << key;
+    EXPECT_GT(network["bytes_sent"].get<double>(), 0.0);
+    EXPECT_NEAR(traffic.series.at(key + "-sent").back().second,
+                network["bytes_sent"].get<double>() / 1e6, 1e-3 * traffic.y_span);
+    EXPECT_NEAR(traffic.series.at(key + "-received").back().second,
+                network["bytes_received"].get<double>() / 1e6, 1e-3 * traffic.y_span);
+  }
+  const DrawnPlot bandwidth = drawnPlot(built, "bandwidth");
+  EXPECT_EQ(bandwidth.series.size(), 2 * result.robots.size());
+
+  // The table shows every metric: numbers to 6 significant digits, text as it is.
+  std::vector<std::pair<std::string, nlohmann::json>> leaves;
+  flatten(metrics, "", leaves);
+  ASSERT_GT(leaves.size(), 50u);
+  for (const auto& [key, value] : leaves) {
+    const std::optional<std::string> cell = tableCell(built, key);
+    ASSERT_TRUE(cell) << key << " is not in the table";
+    if (value.is_number()) {
+      const double expected = value.get<double>();
+      EXPECT_NEAR(std::stod(*cell), expected, 1e-5 * std::max(1.0, std::abs(expected))) << key;
+    } else if (value.is_string()) {
+      EXPECT_EQ(*cell, value.get<std::string>()) << key;
+    } else if (value.is_boolean()) {
+      EXPECT_EQ(*cell, value.get<bool>() ? "yes" : "no") << key;
+    }
+  }
+}
+
+// Douglas-Peucker keeps every dropped point within the tolerance, and drops the straight
+// runs.
+TEST(ReportPage, TrajectoriesAreSimplifiedWithinTheTolerance) {
+  std::vector<Vec3d> path;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * 0.01;  // a straight 2 m, then a half circle of 1 m radius
+    path.push_back(t <= 2.0 ? Vec3d(t, 0, 0)
+                            : Vec3d(2.0 + std::sin(t - 2.0), 1.0 - std::cos(t - 2.0), 0));
+  }
+  const double tolerance_m = 0.02;
+  const std::vector<Vec3d> kept = simplifyPolyline(path, tolerance_m);
+  EXPECT_LT(kept.size(), path.size() / 10);
+  EXPECT_EQ(kept.front(), path.front());
+  EXPECT_EQ(kept.back(), path.back());
+  for (const Vec3d& p : path) {
+    double nearest = 1e9;
+    for (std::size_t k = 0; k + 1 < kept.size(); ++k) {
+      const Vec3d ab = kept[k + 1] - kept[k];
+      const double t = std::clamp((p - kept[k]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      nearest = std::min(nearest, (p - (kept[k] + t * ab)).norm());
+    }
+    EXPECT_LE(nearest, tolerance_m + 1e-12);
+  }
+}
+
+// Vertex clustering of a finely meshed wall: far fewer triangles, every vertex within a cell
+// of the wall, the two robots' colours kept apart.
+TEST(ReportPage, MeshesAreClusteredPerColour) {
+  TriangleMesh wall;
+  const int n = 100;  // 1 m x 1 m at 1 cm, the left half robot 0's colour, the right robot 1's
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      wall.vertices.emplace_back(float(i) / n, 0.0f, float(j) / n);
+      wall.colors.push_back(i <= n / 2 ? Rgb8{230, 97, 1} : Rgb8{27, 120, 200});
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto v = [&](int a, int b) { return std::uint32_t(a * (n + 1) + b); };
+      wall.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      wall.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  const TriangleMesh small = clusterVertices(wall, 0.1);
+  EXPECT_LT(small.triangles.size(), wall.triangles.size() / 50);
+  EXPECT_GT(small.triangles.size(), 100u);
+  ASSERT_EQ(small.colors.size(), small.vertices.size());
+  for (std::size_t k = 0; k < small.vertices.size(); ++k) {
+    const Vec3f& v = small.vertices[k];
+    EXPECT_NEAR(v.y(), 0.0f, 1e-6f);
+    // Each vertex is the mean of one colour's vertices: on that colour's side.
+    if (small.colors[k].r == 230)
+      EXPECT_LE(v.x(), 0.5f + 1e-5f);
+    else
+      EXPECT_GT(v.x(), 0.5f);
+  }
+  for (const auto& t : small.triangles)
+    for (std::uint32_t i : t) EXPECT_LT(i, small.vertices.size());
+}
+
+TEST(ReportPage, BadPagesAreRefusedWithWhatIsWrong) {
+  ReportPage page;
+  page.title = "bad";
+  page.metrics = nlohmann::json::object();
+  page.robots.push_back({"r1", Rgb8{}});
+  page.mesh.vertices = {Vec3f::Zero(), Vec3f::UnitX(), Vec3f::UnitY()};
+  page.mesh.triangles = {{0, 1, 3}};
+  const auto messageOf = [](const ReportPage& p) {
+    try {
+      (void)reportPageHtml(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(messageOf(page).find("triangle 0 uses vertex 3 of 3"), std::string::npos)
+      << messageOf(page);
+  page.mesh.triangles = {{0, 1, 2}};
+  EXPECT_NE(reportPageHtml(page).find("<!doctype html>"), std::string::npos);
+
+  ReportPage bad_series = page;
+  bad_series.plots.push_back({"coverage", "Coverage", "share", {}});
+  bad_series.plots[0].series.push_back({"fleet", "fleet", std::nullopt, false, {0.0, 1.0}, {0.5}});
+  EXPECT_NE(messageOf(bad_series).find("\"Coverage\", series \"fleet\" has 2 times and 1 values"),
+            std::string::npos)
+      << messageOf(bad_series);
+
+  ReportPage bad_robot = page;
+  bad_robot.trajectories.push_back({3, TrajectoryKind::kTrue, {Vec3d::Zero()}});
+  EXPECT_NE(messageOf(bad_robot).find("trajectory 0 is of robot 3, there are 1"), std::string::npos)
+      << messageOf(bad_robot);
+
+  ReportPage not_finite = page;
+  not_finite.trajectories.push_back({0, TrajectoryKind::kTrue, {Vec3d(0, std::nan(""), 0)}});
+  EXPECT_NE(messageOf(not_finite).find("not finite"), std::string::npos);
+
+  ReportPage no_metrics = page;
+  no_metrics.metrics = nlohmann::json::array();
+  EXPECT_NE(messageOf(no_metrics).find("metrics are not a JSON object"), std::string::npos);
+
+  // A folder that cannot be written: the error names the file.
+  try {
+    writeReportPage("/proc/hobos-no-such-folder/report.html", page);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("report.html"), std::string::npos) << e.what();
+  }
+}
+
+// A title with markup stays text, and JSON cannot end its script element.
+TEST(ReportPage, TextFromTheMissionCannotBreakThePage) {
+  ReportPage page;
+  page.title = "</script><b>world & co</b>";
+  page.metrics = {{"ended_because", "</script><!-- x"}};
+  const std::string html = reportPageHtml(page);
+  EXPECT_NE(html.find("<title>&lt;/script&gt;&lt;b&gt;world &amp; co&lt;/b&gt;</title>"),
+            std::string::npos);
+  const std::size_t data = html.find("id=\"report-data\">");
+  const std::size_t data_end = html.find("</script>", data);
+  const std::string json = html.substr(data + 17, data_end - data - 17);
+  EXPECT_EQ(json.find('<'), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(json)["metrics"]["ended_because"], "</script><!-- x");
+}
+
+}  // namespace
+}  // namespace hobos::mission
