@@ -255,6 +255,40 @@ TEST(ReportPage, ExploreReportOpensInChromiumWithTheMissionsNumbers) {
   }
 }
 
+// The checks above can fail: a page with nothing to draw counts no pixels drawn, and a page
+// whose data the script does not read lists the error it met.
+TEST(ReportPage, ChromiumSeesAnEmptyViewAndThePagesErrors) {
+  if (!fs::exists(kChromium))
+    GTEST_SKIP() << kChromium << " is absent: install Debian's chromium (scripts/setup does)";
+  test::TempFolder folder("report_page_checks");
+  ReportPage page;
+  page.title = "nothing to draw";
+  page.robots.push_back({"r1", Rgb8{230, 97, 1}});
+  page.metrics = {{"sim_time_s", 12.5}};
+  writeReportPage(folder.path() / "empty.html", page);
+  const Browser empty = openInChromium(folder.path() / "empty.html", folder.path());
+  ASSERT_EQ(empty.exit_code, 0) << empty.log;
+  auto body = attributesAt(empty.dom, empty.dom.find("<body"));
+  EXPECT_EQ(body["data-status"], "ready");
+  EXPECT_EQ(body["data-view-pixels"], "0");
+  EXPECT_EQ(attributesAt(empty.dom, empty.dom.find("<html"))["data-errors"], "0");
+  EXPECT_EQ(tableCell(empty.dom.substr(empty.dom.rfind("</script>")), "sim_time_s"), "12.5");
+
+  std::string html = reportPageHtml(page);
+  const std::size_t version = html.find(",\"version\":1}");  // the last key
+  ASSERT_NE(version, std::string::npos);
+  html.replace(version, 13, ",\"version\":99}");
+  {
+    std::ofstream out(folder.path() / "other_version.html");
+    out << html;
+  }
+  const Browser other = openInChromium(folder.path() / "other_version.html", folder.path());
+  ASSERT_EQ(other.exit_code, 0) << other.log;
+  EXPECT_EQ(attributesAt(other.dom, other.dom.find("<html"))["data-errors"], "1");
+  EXPECT_NE(other.dom.find("this report's data is version 99"), std::string::npos);
+  EXPECT_NE(other.log.find(":CONSOLE"), std::string::npos);  // and the console had it
+}
+
 // Douglas-Peucker keeps every dropped point within the tolerance, and drops the straight
 // runs.
 TEST(ReportPage, TrajectoriesAreSimplifiedWithinTheTolerance) {
