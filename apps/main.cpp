@@ -367,7 +367,7 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
       "Explore a simulated world's box with a fleet (paper 000, Algorithm 2): next-best views "
       "J = U exp(-beta C) over one-to-many Lazy-PRM*, shared grids, patches and intentions. "
       "Runs to the stop coverage or the time limit; writes the merged map, trajectories, "
-      "coverage.csv and metrics.json.");
+      "coverage.csv, metrics.json and report.html (all of it on one page for a browser).");
   addWorldOptions(*cmd, o.world, o.world_seed,
                   "A world generator (carpark, storage, office, maze, hobos_u, hobos_holes) or a "
                   "world file (.yaml)");
@@ -475,9 +475,9 @@ int runExplore(const ExploreOptions& o) {
       result.coverage.empty() ? mission::CoverageSample{} : result.coverage.back();
   std::printf(
       "%s after %.1f s: grid coverage %.1f%%, ground truth %.1f%%; %.1f s wall time; wrote "
-      "%s/metrics.json\n",
+      "%s/metrics.json\nreport: %s/report.html (open it in a browser)\n",
       result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
-      result.wall_time_s, o.out.c_str());
+      result.wall_time_s, o.out.c_str(), o.out.c_str());
   return 0;
 }
 
@@ -664,9 +664,9 @@ int runSimServer(const FleetOptions& o) {
       result.coverage.empty() ? mission::CoverageSample{} : result.coverage.back();
   std::printf(
       "%s after %.1f s: grid coverage %.1f%%, ground truth %.1f%%; %.1f s wall time; wrote "
-      "%s/metrics.json\n",
+      "%s/metrics.json\nreport: %s/report.html (open it in a browser)\n",
       result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
-      result.wall_time_s, o.out.c_str());
+      result.wall_time_s, o.out.c_str(), o.out.c_str());
   return 0;
 }
 

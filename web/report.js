@@ -416,11 +416,13 @@ function buildView({ THREE, OrbitControls }) {
   document.getElementById('view-note').textContent = notes.join('; ');
   render();
 
-  // What the first frame drew: the pixels that are not the background.
-  const gl = renderer.getContext();
-  const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
-  const pixels = new Uint8Array(w * h * 4);
-  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  // What the first frame drew: the pixels that are not the background, read as the page
+  // shows them (through a 2-D canvas, which does not stall WebGL as its readPixels does).
+  const w = renderer.domElement.width, h = renderer.domElement.height;
+  const probe = element('canvas', { width: w, height: h });
+  const context = probe.getContext('2d', { willReadFrequently: true });
+  context.drawImage(renderer.domElement, 0, 0);
+  const pixels = context.getImageData(0, 0, w, h).data;
   let drawn = 0;
   for (let i = 0; i < pixels.length; i += 4) {
     if (Math.abs(pixels[i] - BACKGROUND[0]) > 8 || Math.abs(pixels[i + 1] - BACKGROUND[1]) > 8 ||

@@ -82,6 +82,18 @@ Browser openInChromium(const fs::path& page, const fs::path& work) {
   return b;
 }
 
+// The console messages in Chromium's log, but for the GPU driver's performance notes (which
+// SwiftShader sometimes gives, about the GPU and not the page).
+std::vector<std::string> consoleMessages(const std::string& log) {
+  std::vector<std::string> out;
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find(":CONSOLE") != std::string::npos &&
+        line.find("GL Driver Message (OpenGL, Performance") == std::string::npos)
+      out.push_back(line);
+  return out;
+}
+
 // The attributes of the tag that starts at `at` (`<name a="b" ...>`).
 std::map<std::string, std::string> attributesAt(const std::string& html, std::size_t at) {
   const std::size_t end = html.find('>', at);
@@ -184,7 +196,7 @@ TEST(ReportPage, ExploreReportOpensInChromiumWithTheMissionsNumbers) {
   const auto root = attributesAt(browser.dom, browser.dom.find("<html"));
   EXPECT_EQ(root.count("data-errors") ? root.at("data-errors") : "?", "0")
       << browser.dom.substr(0, 4000);
-  EXPECT_EQ(browser.log.find(":CONSOLE"), std::string::npos) << browser.log;
+  EXPECT_TRUE(consoleMessages(browser.log).empty()) << browser.log;
   // What the page built comes after the scripts (the embedded three.js text is not read).
   const std::string built = browser.dom.substr(browser.dom.rfind("</script>"));
   auto body = attributesAt(browser.dom, browser.dom.find("<body"));
@@ -272,6 +284,7 @@ TEST(ReportPage, ChromiumSeesAnEmptyViewAndThePagesErrors) {
   EXPECT_EQ(body["data-status"], "ready");
   EXPECT_EQ(body["data-view-pixels"], "0");
   EXPECT_EQ(attributesAt(empty.dom, empty.dom.find("<html"))["data-errors"], "0");
+  EXPECT_TRUE(consoleMessages(empty.log).empty()) << empty.log;
   EXPECT_EQ(tableCell(empty.dom.substr(empty.dom.rfind("</script>")), "sim_time_s"), "12.5");
 
   std::string html = reportPageHtml(page);
@@ -286,7 +299,7 @@ TEST(ReportPage, ChromiumSeesAnEmptyViewAndThePagesErrors) {
   ASSERT_EQ(other.exit_code, 0) << other.log;
   EXPECT_EQ(attributesAt(other.dom, other.dom.find("<html"))["data-errors"], "1");
   EXPECT_NE(other.dom.find("this report's data is version 99"), std::string::npos);
-  EXPECT_NE(other.log.find(":CONSOLE"), std::string::npos);  // and the console had it
+  EXPECT_FALSE(consoleMessages(other.log).empty());  // and the console had it
 }
 
 // Douglas-Peucker keeps every dropped point within the tolerance, and drops the straight
