@@ -361,7 +361,7 @@ function buildView({ THREE, OrbitControls }) {
     return group;
   };
   if (data.intentions.length) {
-    layers.push(['planned views (intentions)', markerLayer(data.intentions, 0.18, 0.45), false, null]);
+    layers.push(['planned views (intentions)', markerLayer(data.intentions, 0.3, 0.5), false, null]);
   }
   if (data.objects.length) {
     layers.push(['found objects', markerLayer(data.objects, 0.35, 0), true, null]);
@@ -378,7 +378,7 @@ function buildView({ THREE, OrbitControls }) {
   const center = box.getCenter(new THREE.Vector3());
   const size = box.getSize(new THREE.Vector3());
   const reach = Math.max(size.x, size.y, size.z, 1);
-  camera.position.set(center.x - 0.25 * reach, center.y - 0.6 * reach, center.z + 0.55 * reach);
+  camera.position.set(center.x - 0.3 * reach, center.y - 0.7 * reach, center.z + 0.65 * reach);
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.target.copy(center);
   controls.update();
