@@ -292,9 +292,9 @@ function buildView({ THREE, OrbitControls }) {
 
   // Trajectories over the map (drawn last, not hidden by it), in a dark shade of the robot's
   // colour, which its own patches are drawn in: true solid, estimated (odometry) dashed,
-  // corrected in a light shade.
+  // corrected (by alignment) or localized (by vision) in a light shade.
   const kinds = { true: 'true trajectories', estimated: 'estimated (odometry)',
-                  corrected: 'corrected (alignment)' };
+                  corrected: 'corrected (alignment)', localized: 'localized (vision)' };
   const byKind = {};
   let points = 0, sourcePoints = 0;
   for (const t of data.trajectories) {
@@ -307,7 +307,7 @@ function buildView({ THREE, OrbitControls }) {
     let material;
     if (t.kind === 'estimated') {
       material = new THREE.LineDashedMaterial({ color: dark, dashSize: 0.25, gapSize: 0.15, ...line_style });
-    } else if (t.kind === 'corrected') {
+    } else if (t.kind === 'corrected' || t.kind === 'localized') {
       material = new THREE.LineBasicMaterial({ color: color.clone().lerp(new THREE.Color(1, 1, 1), 0.6),
                                                ...line_style });
     } else {

@@ -18,8 +18,12 @@
 #include "hobos/core/error.h"
 #include "hobos/mission/explore_mission.h"
 #include "hobos/mission/explore_outputs.h"
+#include "hobos/deploy/partition_metrics.h"
 #include "hobos/mission/report_decimation.h"
 #include "hobos/mission/report_page.h"
+#include "hobos/mission/scavenge_outputs.h"
+#include "hobos/mission/scavenge_report.h"
+#include "hobos/manifold/manifold_map.h"
 #include "hobos/sim/mesh_shapes.h"
 #include "support/temp_folder.h"
 #include "support/two_rooms.h"
@@ -265,6 +269,116 @@ TEST(ReportPage, ExploreReportOpensInChromiumWithTheMissionsNumbers) {
       EXPECT_EQ(*cell, value.get<bool>() ? "yes" : "no") << key;
     }
   }
+}
+
+// A scavenger hunt's result made by hand: a plan of 12 x 6 squares of 0.25 m with a wall
+// across, the west half robot r1's region and the east half r2's; each robot drives east
+// along a line, its odometry drifting 2 cm per second north, its localization 1 cm off.
+ScavengeMissionResult handMadeHunt() {
+  ScavengeMissionResult r;
+  r.world = "hand made";
+  const std::vector<std::string> rows = {"............", "............", "......#.....",
+                                         "......#.....", "............", "............"};
+  r.floor_plan = deploy::FloorPlan::fromRows(rows);
+  r.plan_origin_x_m = 1.0;
+  r.plan_origin_y_m = 2.0;
+  r.regions.regions = 2;
+  for (int s = 0; s < r.floor_plan.size(); ++s)
+    r.regions.label.push_back(!r.floor_plan.isFree(s) ? -1 : r.floor_plan.xOf(s) < 6 ? 0 : 1);
+  r.deployment = deploy::measurePartition(r.floor_plan, r.regions);
+  for (int i = 0; i < 2; ++i) {
+    ScavengerRun run;
+    run.name = "r" + std::to_string(i + 1);
+    run.region = i;
+    for (int k = 0; k <= 200; ++k) {
+      const double t = 0.1 * k;
+      const Vec3d p(1.2 + 1.5 * i + 0.05 * t, 2.5 + 0.5 * i, 0.0);
+      Transform T = Transform::Identity();
+      T.translation() = p;
+      run.true_trajectory.push_back({t, T});
+      T.translation() = p + Vec3d(0, 0.02 * t, 0);
+      run.odometry_trajectory.push_back({t, T});
+      T.translation() = p + Vec3d(0.01, 0, 0);
+      run.estimated_trajectory.push_back({t, T});
+    }
+    r.robots.push_back(std::move(run));
+  }
+  ObjectReport found;
+  found.name = "red_box";
+  found.found = true;
+  found.robot = 1;
+  found.time_s = 12.0;
+  found.estimated_world = Vec3d(3.6, 3.1, 0.15);
+  found.true_world = Vec3d(3.5, 3.0, 0.15);
+  found.error_m = (found.estimated_world - found.true_world).head<2>().norm();
+  ObjectReport missed;
+  missed.name = "blue_box";
+  missed.true_world = Vec3d(1.5, 3.2, 0.15);
+  r.objects = {found, missed};
+  r.sim_time_s = 20.0;
+  r.end_reason = "time limit reached";
+  return r;
+}
+
+TEST(ReportPage, ScavengeReportShowsRegionsObjectsAndPositionErrors) {
+  const ScavengeMissionResult result = handMadeHunt();
+  ScavengeMissionConfig config;
+  config.robots = 2;
+  const ReportPage page = scavengeReportPage(result, config, {{"sim_time_s", 20.0}});
+  // Every triangle lies on one square of the plan: raised grey when blocked, else flat in the
+  // colour of the robot whose region holds it.
+  ASSERT_FALSE(page.mesh.empty());
+  for (const auto& t : page.mesh.triangles) {
+    const Vec3f c =
+        (page.mesh.vertices[t[0]] + page.mesh.vertices[t[1]] + page.mesh.vertices[t[2]]) / 3;
+    const int x = int(std::floor((c.x() - 1.0) / 0.25));
+    const int y = int(std::floor((c.y() - 2.0) / 0.25));
+    const Rgb8 color = page.mesh.colors[t[0]];
+    if (c.z() > 0.0f || !result.floor_plan.isFree(x, y)) {  // a wall's box (its sides too)
+      EXPECT_EQ(color.r, 150);
+      continue;
+    }
+    const Rgb8 robot = manifold::robotColor(RobotId(x < 6 ? 0 : 1));
+    EXPECT_TRUE(color.r == robot.r && color.g == robot.g && color.b == robot.b) << x << ", " << y;
+  }
+  // Three trajectories each; the found object where it was reported.
+  EXPECT_EQ(page.trajectories.size(), 6u);
+  ASSERT_EQ(page.objects.size(), 1u);
+  EXPECT_EQ(page.objects[0].robot, 1u);
+  EXPECT_EQ(page.objects[0].position_world, result.objects[0].estimated_world);
+  // The count steps from 0 to 1 at 12 s; the errors are the offsets made above, each second.
+  ASSERT_EQ(page.plots.size(), 2u);
+  const ReportSeries& count = page.plots[0].series.at(0);
+  EXPECT_EQ(count.values.front(), 0.0);
+  EXPECT_EQ(count.values.back(), 1.0);
+  EXPECT_EQ(count.time_s.back(), 20.0);
+  const ReportSeries& odometry = page.plots[1].series.at(1);
+  EXPECT_EQ(odometry.key, "robot-0-odometry");
+  ASSERT_EQ(odometry.time_s.size(), 21u);
+  for (std::size_t k = 0; k < odometry.time_s.size(); ++k)
+    EXPECT_NEAR(odometry.values[k], 0.02 * odometry.time_s[k], 1e-9);
+  for (const double e : page.plots[1].series.at(0).values) EXPECT_NEAR(e, 0.01, 1e-9);
+
+  // The mission's outputs hold the page, and Chromium shows it.
+  if (!fs::exists(kChromium))
+    GTEST_SKIP() << kChromium << " is absent: install Debian's chromium (scripts/setup does)";
+  test::TempFolder folder("scavenge_report");
+  writeScavengeOutputs(folder.path(), result, config);
+  const Browser browser = openInChromium(folder.path() / "report.html", folder.path());
+  ASSERT_EQ(browser.exit_code, 0) << browser.log;
+  EXPECT_EQ(attributesAt(browser.dom, browser.dom.find("<html"))["data-errors"], "0");
+  EXPECT_TRUE(consoleMessages(browser.log).empty()) << browser.log;
+  auto body = attributesAt(browser.dom, browser.dom.find("<body"));
+  ASSERT_TRUE(body.count("data-view-pixels")) << "the view did not draw";
+  EXPECT_GT(std::stod(body["data-view-pixels"]), 0.05 * std::stod(body["data-view-pixels-total"]));
+  const std::string built = browser.dom.substr(browser.dom.rfind("</script>"));
+  const DrawnPlot drawn = drawnPlot(built, "objects-found");
+  ASSERT_TRUE(drawn.series.count("fleet"));
+  EXPECT_NEAR(drawn.series.at("fleet").back().second, 1.0, 1e-3 * drawn.y_span);
+  const DrawnPlot errors = drawnPlot(built, "position-error");
+  ASSERT_TRUE(errors.series.count("robot-1-odometry"));
+  EXPECT_NEAR(errors.series.at("robot-1-odometry").back().second, 0.4, 1e-3 * errors.y_span);
+  EXPECT_EQ(tableCell(built, "objects_found"), "1");
 }
 
 // The checks above can fail: a page with nothing to draw counts no pixels drawn, and a page

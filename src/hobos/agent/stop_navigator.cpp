@@ -25,6 +25,8 @@ bool StopNavigatorConfig::isValid(std::string* error) const {
   if (!(ir_halt_m >= 0.0 && ir_block_m >= ir_halt_m)) return fail("0 <= ir_halt_m <= ir_block_m");
   if (!(block_memory_s > 0.0)) return fail("block_memory_s must be > 0");
   if (!(bump_memory_s > 0.0)) return fail("bump_memory_s must be > 0");
+  if (!(ir_escape_m >= 0.0)) return fail("ir_escape_m must be >= 0");
+  if (!(ir_escape_mps > 0.0)) return fail("ir_escape_mps must be > 0");
   if (!(bump_back_off_m >= 0.0)) return fail("bump_back_off_m must be >= 0");
   if (!(bump_back_off_mps > 0.0)) return fail("bump_back_off_mps must be > 0");
   if (max_plan_failures < 1) return fail("max_plan_failures must be >= 1");
@@ -218,12 +220,19 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   for (const RangeReading& r : readings)
     if (r.range_m && *r.range_m < config_.ir_halt_m && (!nearest || *r.range_m < *nearest->range_m))
       nearest = &r;
-  if (!nearest) {
-    halt_turn_sign_ = 0;
-  } else {
-    if (halt_turn_sign_ == 0) halt_turn_sign_ = nearest->T_robot_sensor.translation().y() >= 0.0 ? -1 : 1;
+  if (nearest) {
+    if (halt_turn_sign_ == 0)
+      halt_turn_sign_ = nearest->T_robot_sensor.translation().y() >= 0.0 ? -1 : 1;
     return {0.0, halt_turn_sign_ * config_.look_turn_rate_rps};
   }
+  // Clear again: a short step straight on before the path is followed again. Turned back to
+  // a path that passes the obstacle closer than ir_halt_m, the robot met it again at once and
+  // turned to and fro on the spot.
+  if (halt_turn_sign_ != 0) {
+    halt_turn_sign_ = 0;
+    escaping_until_s_ = time_s + config_.ir_escape_m / config_.ir_escape_mps;
+  }
+  if (time_s < escaping_until_s_) return {config_.ir_escape_mps, 0.0};
   if (!planned_) {
     if (time_s - failed_at_s_ < config_.retry_after_s) return {};
     if (!planToStop(pose)) {

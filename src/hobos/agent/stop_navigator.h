@@ -29,7 +29,9 @@ struct StopNavigatorConfig {
   double look_turn_rate_rps = 0.8;
   double stop_tolerance_m = 0.3;  // a stop is reached this close
   double ir_block_m = 0.6;        // readings closer than this mark the cell they hit
-  double ir_halt_m = 0.25;        // closer than this: stop and turn away from it
+  double ir_halt_m = 0.25;        // closer than this: stop and turn away from it, ...
+  double ir_escape_m = 0.3;       // ... then, clear, drive this far straight on ...
+  double ir_escape_mps = 0.15;    // ... at this speed before following the path again
   double block_memory_s = 8.0;    // a sensed mark is forgotten after this long
   double bump_memory_s = 60.0;    // ... and a bump's: what the sensors miss is seldom a person
   double bump_back_off_m = 0.15;  // after a bump the robot reverses this far ...
@@ -100,6 +102,7 @@ class StopNavigator {
   double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
   double backing_until_s_ = -1e300;
   int halt_turn_sign_ = 0;  // the way it turns from what the infrared sees (0: nothing close)
+  double escaping_until_s_ = -1e300;
   std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten
   std::vector<Vec3d> path_;
 };

@@ -31,6 +31,8 @@ const char* kindName(TrajectoryKind kind) {
       return "estimated";
     case TrajectoryKind::kCorrected:
       return "corrected";
+    case TrajectoryKind::kLocalized:
+      return "localized";
   }
   return "true";
 }

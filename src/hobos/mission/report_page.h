@@ -23,7 +23,9 @@ struct ReportRobot {
   Rgb8 color;  // its patches' colour in the mesh (manifold::robotColor)
 };
 
-enum class TrajectoryKind { kTrue, kEstimated, kCorrected };
+// kEstimated: by odometry; kCorrected: odometry moved by patch alignment; kLocalized: odometry
+// corrected by vision localization (the scavenger hunt).
+enum class TrajectoryKind { kTrue, kEstimated, kCorrected, kLocalized };
 
 struct ReportTrajectory {
   std::size_t robot = 0;  // index into ReportPage::robots

@@ -9,6 +9,7 @@
 #include "hobos/io/map_server_file.h"
 #include "hobos/io/trajectory_file.h"
 #include "hobos/mission/scavenge_floor_plan.h"
+#include "hobos/mission/scavenge_report.h"
 
 namespace hobos::mission {
 
@@ -189,6 +190,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
     for (int u = 0; u < zoomed.width_px; ++u)
       std::copy_n(squares.at(u / kZoom, v / kZoom), 3, zoomed.at(u, v));
   io::writeColorPng(dir / "regions.png", zoomed);
+  writeReportPage(dir / "report.html", scavengeReportPage(result, config, metrics));
 }
 
 }  // namespace hobos::mission
