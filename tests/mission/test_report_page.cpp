@@ -16,14 +16,14 @@
 #include <sstream>
 
 #include "hobos/core/error.h"
+#include "hobos/deploy/partition_metrics.h"
+#include "hobos/manifold/manifold_map.h"
 #include "hobos/mission/explore_mission.h"
 #include "hobos/mission/explore_outputs.h"
-#include "hobos/deploy/partition_metrics.h"
 #include "hobos/mission/report_decimation.h"
 #include "hobos/mission/report_page.h"
 #include "hobos/mission/scavenge_outputs.h"
 #include "hobos/mission/scavenge_report.h"
-#include "hobos/manifold/manifold_map.h"
 #include "hobos/sim/mesh_shapes.h"
 #include "support/temp_folder.h"
 #include "support/two_rooms.h"

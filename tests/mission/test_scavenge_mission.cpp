@@ -36,12 +36,12 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
                 run.name.c_str(), run.region, run.region_squares, run.stops_reached,
                 run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
   for (const ScavengerRun& run : r.robots)
-    std::printf("  %s: first run %.0f s, %zu views, %zu locations; HMM right %zu/%zu, same place "
-                "%zu (naive %zu, %zu), %zu fixes, %zu refused; %.2f m RMS off (odometry %.2f m)\n",
-                run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, run.hmm_right,
-                run.localized_images, run.hmm_same_place, run.naive_right, run.naive_same_place,
-                run.fixes, run.fixes_refused,
-                run.localization.rmse_m, run.odometry_localization.rmse_m);
+    std::printf(
+        "  %s: first run %.0f s, %zu views, %zu locations; HMM right %zu/%zu, same place "
+        "%zu (naive %zu, %zu), %zu fixes, %zu refused; %.2f m RMS off (odometry %.2f m)\n",
+        run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, run.hmm_right,
+        run.localized_images, run.hmm_same_place, run.naive_right, run.naive_same_place, run.fixes,
+        run.fixes_refused, run.localization.rmse_m, run.odometry_localization.rmse_m);
   EXPECT_TRUE(r.deployment.contiguous);
   EXPECT_NE(r.robots[0].region, r.robots[1].region);
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.bumps, 0u) << run.name;

@@ -251,8 +251,9 @@ TEST(RadioTransportTest, EveryVersionOfABusyItemArrivesOnceAndInOrder) {
       for (std::uint32_t v = 1; v <= published[j] && j != i; ++v)
         expected.push_back({RobotId(j), kItem, v});
     std::vector<FleetItemKey> by_origin = received[i];
-    std::stable_sort(by_origin.begin(), by_origin.end(),
-                     [](const FleetItemKey& a, const FleetItemKey& b) { return a.origin < b.origin; });
+    std::stable_sort(
+        by_origin.begin(), by_origin.end(),
+        [](const FleetItemKey& a, const FleetItemKey& b) { return a.origin < b.origin; });
     EXPECT_EQ(by_origin, expected) << "robot " << i;
   }
   EXPECT_GT(published[0], 500u);

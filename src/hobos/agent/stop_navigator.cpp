@@ -160,8 +160,8 @@ void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& 
   // cover the rim's tangent there, as wide as the robot.
   const Transform T_world_robot = sim::toTransform(pose, 0.0);
   const Vec3d radial(contact_robot.x(), contact_robot.y(), 0.0);
-  const Vec3d tangent = radial.norm() > 0.0 ? Vec3d(-radial.y(), radial.x(), 0.0).normalized()
-                                            : Vec3d::UnitY();
+  const Vec3d tangent =
+      radial.norm() > 0.0 ? Vec3d(-radial.y(), radial.x(), 0.0).normalized() : Vec3d::UnitY();
   std::vector<plan::CellChange> changes;
   const double step_m = planner_->map().resolution();
   const int side = int(std::ceil(config_.robot_radius_m / step_m));

@@ -4,17 +4,6 @@
 
 namespace hobos::mission {
 
-namespace {
-
-std::vector<Vec3d> positions(const std::vector<StampedPose>& poses) {
-  std::vector<Vec3d> out;
-  out.reserve(poses.size());
-  for (const StampedPose& p : poses) out.push_back(p.T_world_robot.translation());
-  return out;
-}
-
-}  // namespace
-
 ReportSeries bandwidthSeries(const std::vector<double>& time_s,
                              const std::vector<double>& cumulative_bytes, double window_s) {
   ReportSeries s;
@@ -52,12 +41,12 @@ ReportPage exploreReportPage(const ExploreMissionResult& result, const nlohmann:
   for (std::size_t i = 0; i < result.robots.size(); ++i) {
     const ExplorerRun& run = result.robots[i];
     page.robots.push_back({run.name, manifold::robotColor(RobotId(i))});
-    page.trajectories.push_back({i, TrajectoryKind::kTrue, positions(run.true_trajectory)});
+    page.trajectories.push_back({i, TrajectoryKind::kTrue, positionsOf(run.true_trajectory)});
     page.trajectories.push_back(
-        {i, TrajectoryKind::kEstimated, positions(run.estimated_trajectory)});
+        {i, TrajectoryKind::kEstimated, positionsOf(run.estimated_trajectory)});
     if (!run.corrected_trajectory.empty())
       page.trajectories.push_back(
-          {i, TrajectoryKind::kCorrected, positions(run.corrected_trajectory)});
+          {i, TrajectoryKind::kCorrected, positionsOf(run.corrected_trajectory)});
     for (const PlannedView& v : run.planned_views)
       page.intentions.push_back({i, v.position_world, v.yaw_rad, v.time_s,
                                  run.name + " at " + std::to_string(int(v.time_s)) + " s"});

@@ -12,13 +12,6 @@ namespace {
 constexpr Rgb8 kBlockedGrey{150, 150, 150};
 constexpr double kBlockedHeight_m = 0.5;
 
-std::vector<Vec3d> positions(const std::vector<StampedPose>& poses) {
-  std::vector<Vec3d> out;
-  out.reserve(poses.size());
-  for (const StampedPose& p : poses) out.push_back(p.T_world_robot.translation());
-  return out;
-}
-
 // An axis-aligned box [min, max] as 12 triangles of one colour (a flat quad when min.z == max.z:
 // its top only).
 void addBox(TriangleMesh& mesh, const Vec3d& min, const Vec3d& max, Rgb8 color) {
@@ -110,15 +103,16 @@ ReportPage scavengeReportPage(const ScavengeMissionResult& result,
   for (std::size_t i = 0; i < result.robots.size(); ++i) {
     const ScavengerRun& run = result.robots[i];
     page.robots.push_back({run.name, manifold::robotColor(RobotId(i))});
-    page.trajectories.push_back({i, TrajectoryKind::kTrue, positions(run.true_trajectory)});
+    page.trajectories.push_back({i, TrajectoryKind::kTrue, positionsOf(run.true_trajectory)});
     page.trajectories.push_back(
-        {i, TrajectoryKind::kEstimated, positions(run.odometry_trajectory)});
+        {i, TrajectoryKind::kEstimated, positionsOf(run.odometry_trajectory)});
     if (by_vision)
       page.trajectories.push_back(
-          {i, TrajectoryKind::kLocalized, positions(run.estimated_trajectory)});
+          {i, TrajectoryKind::kLocalized, positionsOf(run.estimated_trajectory)});
     const std::string key = "robot-" + std::to_string(i);
     if (by_vision) {
-      ReportSeries localized = positionErrorSeries(run.true_trajectory, run.estimated_trajectory, 1.0);
+      ReportSeries localized =
+          positionErrorSeries(run.true_trajectory, run.estimated_trajectory, 1.0);
       localized.key = key + "-localized";
       localized.name = run.name + ", localized";
       localized.robot = i;

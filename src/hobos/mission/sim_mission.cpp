@@ -78,6 +78,13 @@ std::vector<std::pair<double, Transform>> timedPoses(const std::vector<StampedPo
   return out;
 }
 
+std::vector<Vec3d> positionsOf(const std::vector<StampedPose>& poses) {
+  std::vector<Vec3d> out;
+  out.reserve(poses.size());
+  for (const StampedPose& p : poses) out.push_back(p.T_world_robot.translation());
+  return out;
+}
+
 bool SimMissionConfig::isValid(std::string* error) const {
   auto fail = [&](const std::string& message) {
     if (error) *error = message;

@@ -139,6 +139,8 @@ using MissionProgress = std::function<void(double sim_time_s, double route_done_
 // Trajectories as (time, pose) pairs, as the trajectory writer takes them.
 [[nodiscard]] std::vector<std::pair<double, Transform>> timedPoses(
     const std::vector<StampedPose>& poses);
+// The positions of a trajectory, in order.
+[[nodiscard]] std::vector<Vec3d> positionsOf(const std::vector<StampedPose>& poses);
 
 // Metrics against the world's ground truth.
 [[nodiscard]] MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
