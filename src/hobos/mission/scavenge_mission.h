@@ -65,7 +65,7 @@ struct ScavengeMissionConfig {
   int people = 6;       // walking between random points of the free floor
   double people_speed_mps = 0.8;
   double people_update_hz = 5.0;  // how often the people's positions reach the sensors
-  sim::ColorCameraConfig camera;  // 320 x 240 by default here
+  sim::ColorCameraConfig camera;  // 640 x 480 here
   double camera_height_m = 0.45;
   double camera_pitch_down_rad = 15.0 * M_PI / 180.0;  // the objects stand on the floor
   // The object database: views of each object from around it at this distance.
