@@ -196,22 +196,29 @@ struct Runs {
 };
 
 // Deploys and checks what holds for every run; returns the metrics.
+// `paper_sampler`: without the piece transfers (PottsConfig::stall_sweeps_before_piece_transfers).
 PartitionMetrics deployAndCheck(const char* name, const FloorPlan& plan, int agents,
-                                std::uint64_t seed, double best, bool check_stalls, Runs* runs) {
+                                std::uint64_t seed, double best, bool paper_sampler,
+                                bool check_stalls, Runs* runs) {
   SCOPED_TRACE(std::string(name) + ", " + std::to_string(agents) + " agents, seed " +
-               std::to_string(seed));
+               std::to_string(seed) + (paper_sampler ? ", paper's sampler" : ""));
   DeploymentConfig config;
   config.seed = seed;
+  if (paper_sampler) config.potts.stall_sweeps_before_piece_transfers = -1;
   const Deployment d = deployAgents(plan, agents, config);  // returns: the schedule is bounded
   const PartitionMetrics m = measurePartition(d.region, d.equalized);
   const PartitionMetrics grown = measurePartition(d.region, d.grown);
   const bool enclosed = smallestRegionEnclosed(d.region, d.equalized, d.potts.optimal_area);
   std::printf(
       "%s %2d agents seed %d: areas %d..%d imbalance %.3f (best %.3f, grown %d..%d), %d "
-      "sweeps%s%s\n",
+      "sweeps, %d transfers (%d squares)%s%s\n",
       name, agents, int(seed), m.min_area, m.max_area, m.imbalance, best, grown.min_area,
-      grown.max_area, d.potts.high_temperature_sweeps, d.potts.equalized ? "" : ", not equalized",
+      grown.max_area, d.potts.high_temperature_sweeps, d.potts.piece_transfers,
+      int(d.potts.squares_carried), d.potts.equalized ? "" : ", not equalized",
       enclosed ? ", enclosed" : "");
+  if (paper_sampler) {
+    EXPECT_EQ(d.potts.piece_transfers, 0);
+  }
   EXPECT_TRUE(m.contiguous);
   EXPECT_EQ(m.unclaimed_free_squares, 0);
   EXPECT_GE(m.imbalance, best - 1e-12);
@@ -247,24 +254,28 @@ void summarize(const char* what, Runs runs) {
 // most 1.8 times, 5 agents in three 2 x 3 rooms). With 7-10 agents a region holds 2 or 3
 // squares, the optimal area is fractional, and constraint 2 lets every region of 2 or 3 squares
 // give one away, even in the smoothing phase: areas drift to 1..8 (4 times the best), which is
-// only reported here.
+// only reported here. The piece transfers change little here (19 stalls of 216 against the
+// paper sampler's 22; worst 7 against 8).
 TEST(BottleneckPlans, TinyPlansAgainstTheBestPartition) {
   const std::vector<BottleneckCase> cases{
       {"two 3x3 rooms, corridor 2", roomChain(2, 3, 3, 2, 1)},
       {"two 3x3 rooms, corridor 1 at a corner", roomChain(2, 3, 3, 1, 0)},
       {"three 2x3 rooms, corridors 1", roomChain(3, 2, 3, 1, 1)}};
-  Runs runs;
-  for (const BottleneckCase& c : cases)
-    for (int agents = 2; agents <= 10; ++agents) {
-      const double best = bestImbalance(c.plan, agents);
-      for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-        const PartitionMetrics m = deployAndCheck(c.name, c.plan, agents, seed, best, false, &runs);
-        if (agents <= 6) {
-          EXPECT_LE(m.imbalance, 2.0 * best) << c.name << ", " << agents;
+  for (const bool paper_sampler : {true, false}) {
+    Runs runs;
+    for (const BottleneckCase& c : cases)
+      for (int agents = 2; agents <= 10; ++agents) {
+        const double best = bestImbalance(c.plan, agents);
+        for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+          const PartitionMetrics m =
+              deployAndCheck(c.name, c.plan, agents, seed, best, paper_sampler, false, &runs);
+          if (agents <= 6) {
+            EXPECT_LE(m.imbalance, 2.0 * best) << c.name << ", " << agents;
+          }
         }
       }
-    }
-  summarize("tiny plans", runs);
+    summarize(paper_sampler ? "tiny plans, paper's sampler" : "tiny plans", runs);
+  }
 }
 
 // The larger plans (205 to 221 squares) against the least imbalance ceil(N/n) / floor(N/n),
@@ -285,6 +296,11 @@ TEST(BottleneckPlans, TinyPlansAgainstTheBestPartition) {
 //    the chain of four (5 agents), imbalance up to 3.93 (30 against 118 squares: the room less its
 //    strip, against the rest). Asserted: at most one run in ten stalls. The office's 18.3 at 0.5 m
 //    squares (docs/benchmarks.md) is the same dead end.
+//  - With the piece transfers (PottsConfig::stall_sweeps_before_piece_transfers, the default),
+//    the shut-in region takes the strip and the part of the other region cut off with it. 5 of
+//    the 288 runs still stall (7 agents in the chain of six, 30 against at most 37 squares; 5
+//    agents in the chain of four, 50 against 55-56): the worst imbalance of all runs is 1.233,
+//    within the bound asserted for equalized runs.
 constexpr int kMaxEqualizedSpread = 12;
 constexpr double kMaxEqualizedImbalance = 1.25;
 
@@ -294,17 +310,23 @@ TEST(BottleneckPlans, RoomsThroughOneSquareCorridors) {
       {"two 10x10 rooms, corridor 1 at a corner", roomChain(2, 10, 10, 1, 0)},
       {"chain of four 8x8 rooms, corridors 3", roomChain(4, 8, 8, 3, 4)},
       {"chain of six 6x6 rooms, corridors 1", roomChain(6, 6, 6, 1, 0)}};
-  Runs runs;
-  for (const BottleneckCase& c : cases)
-    for (int agents = 2; agents <= 10; ++agents) {
-      const double best = lowerBoundImbalance(c.plan.freeCount(), agents);
-      for (std::uint64_t seed = 1; seed <= 8; ++seed)
-        (void)deployAndCheck(c.name, c.plan, agents, seed, best, true, &runs);
+  for (const bool paper_sampler : {true, false}) {
+    Runs runs;
+    for (const BottleneckCase& c : cases)
+      for (int agents = 2; agents <= 10; ++agents) {
+        const double best = lowerBoundImbalance(c.plan.freeCount(), agents);
+        for (std::uint64_t seed = 1; seed <= 8; ++seed)
+          (void)deployAndCheck(c.name, c.plan, agents, seed, best, paper_sampler, paper_sampler,
+                               &runs);
+      }
+    summarize(paper_sampler ? "larger plans, paper's sampler" : "larger plans", runs);
+    EXPECT_LE(runs.worst_equalized_spread, kMaxEqualizedSpread);
+    EXPECT_LE(runs.worst_equalized_imbalance, kMaxEqualizedImbalance);
+    EXPECT_LE(10 * runs.stalled, runs.runs);
+    if (!paper_sampler) {
+      EXPECT_LE(runs.worst_imbalance, kMaxEqualizedImbalance);
     }
-  summarize("larger plans", runs);
-  EXPECT_LE(runs.worst_equalized_spread, kMaxEqualizedSpread);
-  EXPECT_LE(runs.worst_equalized_imbalance, kMaxEqualizedImbalance);
-  EXPECT_LE(10 * runs.stalled, runs.runs);
+  }
 }
 
 }  // namespace

@@ -71,9 +71,13 @@ class ConstraintChecker {
     ASSERT_EQ(areas_[static_cast<std::size_t>(flip.from)], flip.from_area_before);
     ASSERT_EQ(areas_[static_cast<std::size_t>(flip.to)], flip.to_area_before);
     // Constraint 2: the square leaves a region larger than the optimal area, so the region
-    // keeps at least floor(optimal area) squares and the smallest region never shrinks.
+    // keeps at least floor(optimal area) squares and the smallest region never shrinks (a
+    // piece transfer, below, may take the region left lower).
+    const int moved = 1 + static_cast<int>(flip.carried.size());
     ASSERT_GT(flip.from_area_before, flip.optimal_area) << "flip " << flips_;
-    ASSERT_GE(flip.from_area_before - 1, static_cast<int>(std::floor(flip.optimal_area)));
+    if (moved == 1) {
+      ASSERT_GE(flip.from_area_before - 1, static_cast<int>(std::floor(flip.optimal_area)));
+    }
     // Constraint 1: a border square, next to the region it joins.
     bool next_to_new_region = false;
     plan_.forEachFreeNeighbour(flip.square, [&](int n) {
@@ -82,19 +86,31 @@ class ConstraintChecker {
     ASSERT_TRUE(next_to_new_region) << "flip " << flips_;
     if (flip.phase == PottsPhase::kHighTemperature)
       far_ratio_sum_ += distanceOverGyration(plan_, labels_, flip.from, flip.square);
-    // Apply it to the shadow copy: the partition changed in this square only.
+    // Apply it to the shadow copy: the partition changed in these squares only.
     labels_[s] = flip.to;
-    --areas_[static_cast<std::size_t>(flip.from)];
-    ++areas_[static_cast<std::size_t>(flip.to)];
+    for (const int c : flip.carried) {
+      ASSERT_EQ(labels_[static_cast<std::size_t>(c)], flip.from) << "flip " << flips_;
+      labels_[static_cast<std::size_t>(c)] = flip.to;
+    }
+    if (!flip.carried.empty()) {
+      ++transfers_;
+      // The pair's squared deviation from the optimal area falls: the region joined stays
+      // smaller than the region left was.
+      ASSERT_LT(flip.to_area_before + moved, flip.from_area_before) << "flip " << flips_;
+    }
+    areas_[static_cast<std::size_t>(flip.from)] -= moved;
+    areas_[static_cast<std::size_t>(flip.to)] += moved;
     ASSERT_EQ(after.label, labels_) << "flip " << flips_;
     const int min_now = *std::min_element(areas_.begin(), areas_.end());
     ASSERT_GE(min_now, min_area_) << "flip " << flips_;
     min_area_ = min_now;
-    // Contiguity: the region left stays one piece.
+    // Contiguity: the region left and the region joined stay one piece.
     ASSERT_TRUE(regionConnected(plan_, labels_, flip.from)) << "flip " << flips_;
+    ASSERT_TRUE(regionConnected(plan_, labels_, flip.to)) << "flip " << flips_;
   }
 
   [[nodiscard]] long flips() const { return flips_; }
+  [[nodiscard]] int transfers() const { return transfers_; }
   [[nodiscard]] double meanFarRatio(long high_flips) const {
     return far_ratio_sum_ / static_cast<double>(high_flips);
   }
@@ -105,6 +121,7 @@ class ConstraintChecker {
   std::vector<int> areas_;
   int min_area_ = 0;
   long flips_ = 0;
+  int transfers_ = 0;
   double far_ratio_sum_ = 0.0;
 };
 

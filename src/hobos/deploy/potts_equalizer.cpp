@@ -38,11 +38,16 @@ class PottsSampler {
 
   [[nodiscard]] double optimalArea() const { return optimal_area_; }
 
-  [[nodiscard]] int areaSpread() const {
-    const auto [lo, hi] =
-        std::minmax_element(regions_.begin(), regions_.end(),
-                            [](const Region& a, const Region& b) { return a.area < b.area; });
-    return regions_.empty() ? 0 : hi->area - lo->area;
+  [[nodiscard]] int areaSpread() const { return largestArea() - smallestArea(); }
+  [[nodiscard]] int smallestArea() const {
+    int a = regions_.empty() ? 0 : regions_.front().area;
+    for (const Region& r : regions_) a = std::min(a, r.area);
+    return a;
+  }
+  [[nodiscard]] int largestArea() const {
+    int a = 0;
+    for (const Region& r : regions_) a = std::max(a, r.area);
+    return a;
   }
 
   // One sequential scan over every square (the paper's pseudocode); returns the flips made.
@@ -61,7 +66,10 @@ class PottsSampler {
       if (uniform_(rng_) >= visitProbability(s, from)) continue;
       const int to = drawPottsLabel(h, beta, uniform_(rng_));  // Eq. (8)
       if (to == from) continue;
-      if (config_.keep_regions_contiguous && wouldCutRegion(s, from)) continue;
+      carried_.clear();
+      if (config_.keep_regions_contiguous && wouldCutRegion(s, from) &&
+          !(piece_transfers_on_ && cutOffPiecesMayGo(s, from, to)))
+        continue;
       PottsFlip flip{phase,
                      sweep_index,
                      s,
@@ -69,15 +77,24 @@ class PottsSampler {
                      to,
                      regions_[static_cast<std::size_t>(from)].area,
                      regions_[static_cast<std::size_t>(to)].area,
-                     optimal_area_};
-      add(s, from, -1);
-      add(s, to, +1);
-      partition_.label[static_cast<std::size_t>(s)] = to;
+                     optimal_area_,
+                     carried_};
+      move(s, from, to);
+      for (const int c : carried_) move(c, from, to);
+      if (!carried_.empty()) {
+        ++piece_transfers_;
+        squares_carried_ += static_cast<std::int64_t>(carried_.size());
+      }
       ++flips;
       if (observer_) observer_(flip, partition_);
     }
     return flips;
   }
+
+  // From now on a flip that cuts its region may carry the cut-off pieces with it.
+  void allowPieceTransfers() { piece_transfers_on_ = true; }
+  [[nodiscard]] int pieceTransfers() const { return piece_transfers_; }
+  [[nodiscard]] std::int64_t squaresCarried() const { return squares_carried_; }
 
  private:
   struct Region {
@@ -86,6 +103,29 @@ class PottsSampler {
   };
 
   [[nodiscard]] int label(int s) const { return partition_.label[static_cast<std::size_t>(s)]; }
+
+  void move(int s, int from, int to) {
+    add(s, from, -1);
+    add(s, to, +1);
+    partition_.label[static_cast<std::size_t>(s)] = to;
+  }
+
+  // PottsConfig::stall_sweeps_before_piece_transfers: whether square s may leave `from` for
+  // `to` with every piece of `from` but the largest that it cuts off (kept in carried_).
+  [[nodiscard]] bool cutOffPiecesMayGo(int s, int from, int to) {
+    const std::vector<std::vector<int>> pieces =
+        cut_check_.piecesWithout(plan_, s, [&](int n) { return label(n) == from; });
+    std::size_t moved = 1;
+    for (std::size_t p = 1; p < pieces.size(); ++p) moved += pieces[p].size();
+    // The region joined must end smaller than the region left was (and so the region left
+    // larger than the region joined was).
+    if (regions_[static_cast<std::size_t>(to)].area + static_cast<int>(moved) >=
+        regions_[static_cast<std::size_t>(from)].area)
+      return false;
+    for (std::size_t p = 1; p < pieces.size(); ++p)
+      carried_.insert(carried_.end(), pieces[p].begin(), pieces[p].end());
+    return true;
+  }
 
   void add(int s, int l, int sign) {
     Region& r = regions_[static_cast<std::size_t>(l)];
@@ -128,6 +168,10 @@ class PottsSampler {
   double optimal_area_ = 0.0;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   RegionCutCheck cut_check_;
+  bool piece_transfers_on_ = false;
+  std::vector<int> carried_;
+  int piece_transfers_ = 0;
+  std::int64_t squares_carried_ = 0;
 };
 
 }  // namespace
@@ -167,12 +211,22 @@ PottsStats equalizeAreas(const FloorPlan& plan, Partition& partition, const Pott
   PottsStats stats;
   stats.optimal_area = sampler.optimalArea();
   // High temperature (small beta) until the areas are nearly equal.
+  const int stall = config.stall_sweeps_before_piece_transfers;
+  if (stall == 0) sampler.allowPieceTransfers();
+  int largest_smallest = sampler.smallestArea();
+  int largest_smallest_sweep = 0;
   while (sampler.areaSpread() > config.equalized_area_spread &&
          stats.high_temperature_sweeps < config.max_high_temperature_sweeps) {
     stats.high_temperature_flips +=
         sampler.sweep(config.high_temperature_beta, stats.optimal_area,
                       PottsPhase::kHighTemperature, stats.high_temperature_sweeps);
     ++stats.high_temperature_sweeps;
+    if (sampler.smallestArea() > largest_smallest) {
+      largest_smallest = sampler.smallestArea();
+      largest_smallest_sweep = stats.high_temperature_sweeps;
+    } else if (stall > 0 && stats.high_temperature_sweeps - largest_smallest_sweep >= stall) {
+      sampler.allowPieceTransfers();
+    }
   }
   stats.equalized = sampler.areaSpread() <= config.equalized_area_spread;
   // Low temperature (high beta) smooths the borders.
@@ -181,6 +235,8 @@ PottsStats equalizeAreas(const FloorPlan& plan, Partition& partition, const Pott
     stats.low_temperature_flips += sampler.sweep(
         config.low_temperature_beta, stats.optimal_area - config.low_temperature_area_slack,
         PottsPhase::kLowTemperature, stats.low_temperature_sweeps);
+  stats.piece_transfers = sampler.pieceTransfers();
+  stats.squares_carried = sampler.squaresCarried();
   return stats;
 }
 

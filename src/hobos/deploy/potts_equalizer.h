@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <random>
+#include <span>
 #include <string>
 
 #include "hobos/deploy/floor_plan.h"
@@ -49,6 +50,18 @@ struct PottsConfig {
   // A flip that would cut its region in two is not made. The paper is silent: its constraints
   // "try to make the covered regions contiguous"; this keeps them so.
   bool keep_regions_contiguous = true;
+  // Not in the paper: the way out of a dead end. A region that passes a bottleneck as a strip
+  // one square wide (a room's wall from door to door) shuts in the region beside it, which can
+  // then grow only by cutting the strip, a flip the contiguity rule forbids. Once the
+  // high-temperature phase has gone this many sweeps without the smallest region growing, such a
+  // flip is made with the pieces it cuts off: the square and every piece of its region but the
+  // largest join the region drawn, provided that the region joined ends smaller than the region
+  // left was. The two areas draw together (the region left ends larger than the region joined
+  // was, so the smallest region never shrinks), but the region left may end below the optimal
+  // area: constraint 2 holds for the square drawn only. Negative: never (the paper's sampler);
+  // 0: from the first sweep. The distributed sampler (distributed_potts.h) does not make these
+  // moves.
+  int stall_sweeps_before_piece_transfers = 100;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
@@ -65,6 +78,9 @@ struct PottsFlip {
   int from_area_before = 0;
   int to_area_before = 0;
   double optimal_area = 0.0;
+  // The squares cut off from `from` that joined `to` with `square` (a piece transfer, see
+  // PottsConfig::stall_sweeps_before_piece_transfers); empty for a flip of one square.
+  std::span<const int> carried;
 };
 
 // Called after every flip with the partition as it is after the flip.
@@ -77,6 +93,8 @@ struct PottsStats {
   std::int64_t high_temperature_flips = 0;
   std::int64_t low_temperature_flips = 0;
   bool equalized = false;  // the high-temperature phase reached equalized_area_spread
+  int piece_transfers = 0;         // flips that carried cut-off pieces with them
+  std::int64_t squares_carried = 0;  // squares those pieces held
 };
 
 // Runs the schedule on `partition` (its regions 4-contiguous if keep_regions_contiguous is to

@@ -3,7 +3,7 @@
 // centralized and the distributed Potts samplers. First the 8 squares around it: if its
 // 4-neighbours in the region are joined through that ring, the region stays whole; otherwise
 // a breadth-first search inside the region (without the square) from one of them must reach
-// the others.
+// the others. Also the pieces the region falls into when it does not stay whole.
 
 #include <algorithm>
 #include <array>
@@ -64,6 +64,31 @@ class RegionCutCheck {
         if (std::find(targets.begin(), targets.end(), n) != targets.end()) ++reached;
       });
     return reached == targets.size();
+  }
+
+  // The pieces a region falls into without `square`, as lists of squares, the largest first
+  // (ties: the piece of the square's first 4-neighbour in the plan's order comes first).
+  template <typename InRegion>
+  [[nodiscard]] std::vector<std::vector<int>> piecesWithout(const FloorPlan& plan, int square,
+                                                            InRegion&& in_region) {
+    if (mark_.size() < std::size_t(plan.size())) mark_.assign(std::size_t(plan.size()), 0);
+    ++stamp_;
+    mark_[std::size_t(square)] = stamp_;
+    std::vector<std::vector<int>> pieces;
+    plan.forEachFreeNeighbour(square, [&](int start) {
+      if (mark_[std::size_t(start)] == stamp_ || !in_region(start)) return;
+      std::vector<int>& piece = pieces.emplace_back(1, start);
+      mark_[std::size_t(start)] = stamp_;
+      for (std::size_t head = 0; head < piece.size(); ++head)
+        plan.forEachFreeNeighbour(piece[head], [&](int n) {
+          if (mark_[std::size_t(n)] == stamp_ || !in_region(n)) return;
+          mark_[std::size_t(n)] = stamp_;
+          piece.push_back(n);
+        });
+    });
+    std::stable_sort(pieces.begin(), pieces.end(),
+                     [](const auto& a, const auto& b) { return a.size() > b.size(); });
+    return pieces;
   }
 
  private:
