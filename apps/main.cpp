@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "hobos/core/error.h"
 #include "hobos/io/atomic_file.h"
@@ -17,9 +19,11 @@
 #include "hobos/io/world_file.h"
 #include "hobos/mission/align_experiment.h"
 #include "hobos/mission/explore_experiment.h"
+#include "hobos/mission/explore_live_view.h"
 #include "hobos/mission/explore_outputs.h"
 #include "hobos/mission/fleet_config.h"
 #include "hobos/mission/map_job.h"
+#include "hobos/mission/report_server.h"
 #include "hobos/mission/robot_process.h"
 #include "hobos/mission/scavenge_experiment.h"
 #include "hobos/mission/scavenge_outputs.h"
@@ -359,6 +363,9 @@ struct ExploreOptions {
   std::string radio = "ideal";
   bool measure_whole_patches = false;
   fs::path out = "hobos-explore";
+  int serve_port = -1;  // -1: not served
+  std::string serve_host = "127.0.0.1";
+  bool serve_keep = false;
 };
 
 void addExploreCommand(CLI::App& app, ExploreOptions& o) {
@@ -418,9 +425,20 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
                 "Also encode each sent patch whole, to compare with its delta updates "
                 "(metrics.json: patch_updates)");
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+  cmd->add_option("--serve", o.serve_port,
+                  "While the mission runs, serve its report page live on this port of "
+                  "--serve-host (0: any free port; open the address it prints): coverage and "
+                  "trajectories as they grow, the map and metrics when it ends")
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--serve-host", o.serve_host, "The address --serve listens on")
+      ->capture_default_str();
+  cmd->add_flag("--serve-keep", o.serve_keep,
+                "With --serve: once the outputs are written, go on serving the folder until "
+                "Ctrl-C (without it the command exits, as without --serve)");
 }
 
 int runExplore(const ExploreOptions& o) {
+  if (o.serve_keep && o.serve_port < 0) throw InputError("--serve-keep needs --serve PORT");
   const sim::World world = loadWorld(o.world, o.world_seed);
   mission::ExploreMissionConfig config;
   config.robots = o.robots;
@@ -451,14 +469,24 @@ int runExplore(const ExploreOptions& o) {
       world.explore_box.max.y() - world.explore_box.min.y(),
       world.explore_box.max.z() - world.explore_box.min.z(), o.robots, o.strategy.c_str(),
       o.marking.c_str(), o.radio.c_str());
+  std::unique_ptr<mission::ExploreLiveView> live;
+  if (o.serve_port >= 0) {
+    live = std::make_unique<mission::ExploreLiveView>(
+        mission::ReportServerConfig{o.out, o.serve_host, std::uint16_t(o.serve_port), {}});
+    std::printf("live report: %s\n", live->server().pageUrl().c_str());
+    std::fflush(stdout);
+  }
   ProgressBar bar("exploring");
   const auto target = std::size_t(std::lround(1000 * o.stop_coverage));
-  const mission::ExploreMissionResult result =
-      mission::runExploreMission(world, config, [&](double, double coverage) {
+  const mission::ExploreMissionResult result = mission::runExploreMission(
+      world, config,
+      [&](double, double coverage) {
         bar(std::min(target, std::size_t(std::lround(1000 * coverage))), target);
-      });
+      },
+      live ? live->observer() : mission::ExploreObserver{});
   bar(target, target);
   mission::writeExploreOutputs(o.out, result, config);
+  if (live) live->finish(result);
   for (const mission::ExplorerRun& run : result.robots) {
     const auto [median, max] = mission::medianAndMax(run.nbv_times_s);
     std::printf("%s: %.1f m driven, %d views (median %.3f s, max %.3f s to plan)%s%s\n",
@@ -478,6 +506,40 @@ int runExplore(const ExploreOptions& o) {
       "%s/metrics.json\nreport: %s/report.html (open it in a browser)\n",
       result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
       result.wall_time_s, o.out.c_str(), o.out.c_str());
+  if (live && o.serve_keep) {
+    std::printf("report: %s (serving %s until Ctrl-C)\n", live->server().pageUrl().c_str(),
+                o.out.c_str());
+    std::fflush(stdout);
+    live->server().waitForInterrupt();
+  }
+  return 0;  // the live view sends what is pending (2 s at most) and stops
+}
+
+struct ViewOptions {
+  fs::path folder;
+  int port = 8080;
+  std::string host = "127.0.0.1";
+};
+
+void addViewCommand(CLI::App& app, ViewOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "view",
+      "Serve a mission's report (report.html and the files beside it) over HTTP until Ctrl-C, "
+      "and print its address to open in a browser. Only the folder's files are served.");
+  cmd->add_option("folder", o.folder, "The folder a mission wrote (its --out)")->required();
+  cmd->add_option("--port", o.port, "Port to listen on (0: any free port)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  cmd->add_option("--host", o.host, "Address to listen on (127.0.0.1: this machine only)")
+      ->capture_default_str();
+}
+
+int runView(const ViewOptions& o) {
+  mission::ReportServer server(
+      mission::ReportServerConfig{o.folder, o.host, std::uint16_t(o.port), std::nullopt});
+  std::printf("report: %s (serving %s until Ctrl-C)\n", server.pageUrl().c_str(), o.folder.c_str());
+  std::fflush(stdout);
+  server.waitForInterrupt();
   return 0;
 }
 
@@ -970,6 +1032,8 @@ int main(int argc, char** argv) {
   addSimCommand(app, sim_options);
   ExploreOptions explore_options;
   addExploreCommand(app, explore_options);
+  ViewOptions view_options;
+  addViewCommand(app, view_options);
   FleetOptions fleet_options;
   addFleetCommands(app, fleet_options);
   ScavengeOptions scavenge_options;
@@ -983,6 +1047,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("map")) return runMap(map_options);
     if (app.got_subcommand("sim")) return runSim(sim_options);
     if (app.got_subcommand("explore")) return runExplore(explore_options);
+    if (app.got_subcommand("view")) return runView(view_options);
     if (app.got_subcommand("sim-server")) return runSimServer(fleet_options);
     if (app.got_subcommand("robot")) return runRobot(fleet_options);
     if (app.got_subcommand("scavenge")) return runScavenge(scavenge_options);

@@ -6,16 +6,21 @@
 //     data-left/-top/-width/-height (the plot area), one polyline[data-series] per series;
 //   td[data-key="path.in[0].metrics"] holding each metric as shown.
 
-const DATA_VERSION = 1;
+const DATA_VERSION = 2;  // kReportFormatVersion (report_page.h)
 const BACKGROUND = [255, 255, 255];
 const FLEET_COLOR = [40, 44, 52];
 const SVG_NS = 'http://www.w3.org/2000/svg';
 
-const data = JSON.parse(document.getElementById('report-data').textContent);
-if (data.version !== DATA_VERSION) {
-  throw new Error(`this report's data is version ${data.version}, this page reads version ` +
-                  `${DATA_VERSION}: write the report again with this HOBOS`);
+function checkedData(d) {
+  if (d.version !== DATA_VERSION) {
+    throw new Error(`this report's data is version ${d.version}, this page reads version ` +
+                    `${DATA_VERSION}: write the report again with this HOBOS`);
+  }
+  return d;
 }
+
+// The mission's data: the page's own, or on a live page the last update's.
+let data = checkedData(JSON.parse(document.getElementById('report-data').textContent));
 
 function element(tag, attributes = {}, children = []) {
   const e = document.createElement(tag);
@@ -239,8 +244,8 @@ function buildViewSection() {
   ]);
 }
 
+// The view is made once; redraw() makes its layers again from `data` (a live page's updates).
 function buildView({ THREE, OrbitControls }) {
-  const step = data.position_step_m;
   const container = document.getElementById('view');
   const width = container.clientWidth || 960;
   const height = Math.round(width * 0.6);
@@ -259,153 +264,14 @@ function buildView({ THREE, OrbitControls }) {
   scene.add(sky, sun);
   const linear = (rgb) => new THREE.Color().setRGB(rgb[0] / 255, rgb[1] / 255, rgb[2] / 255,
                                                    THREE.SRGBColorSpace);
-  const layers = [];  // [name, group, shown, swatch colour or null]
-  const notes = [];
-
-  // The merged map, coloured by robot, cut above a height so that one sees inside.
   const cut = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
-  let meshBox = null;
-  if (data.mesh) {
-    const m = data.mesh;
-    const geometry = new THREE.BufferGeometry();
-    const positions = undelta(m.position_deltas, 3).map((v) => v * step);
-    geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
-    const colors = new Float32Array(m.colors.length * 3);
-    const palette = m.palette.map(linear);
-    m.colors.forEach((p, i) => {
-      colors[3 * i] = palette[p].r; colors[3 * i + 1] = palette[p].g; colors[3 * i + 2] = palette[p].b;
-    });
-    geometry.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-    const triangles = undelta(m.triangle_deltas, 1);
-    geometry.setIndex(triangles);
-    geometry.computeVertexNormals();
-    geometry.computeBoundingBox();
-    meshBox = geometry.boundingBox;
-    const material = new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide,
-                                                     clippingPlanes: [cut] });
-    const group = new THREE.Group();
-    group.add(new THREE.Mesh(geometry, material));
-    layers.push(['map', group, true, null]);
-    notes.push(`map: ${triangles.length / 3} triangles (of ${m.source_triangles}, vertices ` +
-               `clustered on ${m.cell_m} m cells)`);
-  }
-
-  // Trajectories over the map (drawn last, not hidden by it), in a dark shade of the robot's
-  // colour, which its own patches are drawn in: true solid, estimated (odometry) dashed,
-  // corrected (by alignment) or localized (by vision) in a light shade.
-  const kinds = { true: 'true trajectories', estimated: 'estimated (odometry)',
-                  corrected: 'corrected (alignment)', localized: 'localized (vision)' };
-  const byKind = {};
-  let points = 0, sourcePoints = 0;
-  for (const t of data.trajectories) {
-    const positions = undelta(t.position_deltas, 3).map((v, i) => v * step + (i % 3 === 2 ? 0.1 : 0));
-    const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
-    const color = linear(data.robots[t.robot].color);
-    const dark = color.clone().lerp(new THREE.Color(0, 0, 0), 0.55);
-    const line_style = { depthTest: false, transparent: true };
-    let material;
-    if (t.kind === 'estimated') {
-      material = new THREE.LineDashedMaterial({ color: dark, dashSize: 0.25, gapSize: 0.15, ...line_style });
-    } else if (t.kind === 'corrected' || t.kind === 'localized') {
-      material = new THREE.LineBasicMaterial({ color: color.clone().lerp(new THREE.Color(1, 1, 1), 0.6),
-                                               ...line_style });
-    } else {
-      material = new THREE.LineBasicMaterial({ color: dark, ...line_style });
-    }
-    const line = new THREE.Line(geometry, material);
-    line.renderOrder = 1;
-    if (t.kind === 'estimated') line.computeLineDistances();
-    (byKind[t.kind] ??= new THREE.Group()).add(line);
-    points += positions.length / 3;
-    sourcePoints += t.source_points;
-  }
-  for (const [kind, label] of Object.entries(kinds)) {
-    if (byKind[kind]) layers.push([label, byKind[kind], kind !== 'corrected', null]);
-  }
-  if (data.trajectories.length) {
-    notes.push(`trajectories: ${points} points (of ${sourcePoints}, within ` +
-               `${data.trajectory_tolerance_m} m of the rest)`);
-  }
-
-  // Markers: a dot and, for views, an arrow along the yaw.
-  const markerLayer = (markers, size, arrow_m) => {
-    const group = new THREE.Group();
-    for (let robot = 0; robot < data.robots.length; ++robot) {
-      const mine = markers.filter((m) => m.robot === robot);
-      if (!mine.length) continue;
-      const color = linear(data.robots[robot].color).lerp(new THREE.Color(0, 0, 0), 0.55);
-      const over = { depthTest: false, transparent: true };
-      const dots = [], arrows = [];
-      for (const m of mine) {
-        const [x, y, z] = m.position.map((v) => v * step);
-        dots.push(x, y, z + 0.1);
-        if (arrow_m > 0) {
-          arrows.push(x, y, z + 0.1, x + arrow_m * Math.cos(m.yaw), y + arrow_m * Math.sin(m.yaw), z + 0.1);
-        }
-      }
-      const dotGeometry = new THREE.BufferGeometry();
-      dotGeometry.setAttribute('position', new THREE.Float32BufferAttribute(dots, 3));
-      const dotsObject = new THREE.Points(dotGeometry, new THREE.PointsMaterial({ color, size, ...over }));
-      dotsObject.renderOrder = 2;
-      group.add(dotsObject);
-      if (arrows.length) {
-        const arrowGeometry = new THREE.BufferGeometry();
-        arrowGeometry.setAttribute('position', new THREE.Float32BufferAttribute(arrows, 3));
-        const arrowsObject = new THREE.LineSegments(arrowGeometry,
-                                                    new THREE.LineBasicMaterial({ color, ...over }));
-        arrowsObject.renderOrder = 2;
-        group.add(arrowsObject);
-      }
-    }
-    return group;
-  };
-  if (data.intentions.length) {
-    layers.push(['planned views (intentions)', markerLayer(data.intentions, 0.3, 0.5), false, null]);
-  }
-  if (data.objects.length) {
-    layers.push(['found objects', markerLayer(data.objects, 0.35, 0), true, null]);
-  }
-  for (const [, group, shown] of layers) {
-    group.visible = shown;
-    scene.add(group);
-  }
-
   const camera = new THREE.PerspectiveCamera(50, width / height, 0.05, 1000);
   camera.up.set(0, 0, 1);
-  const box = new THREE.Box3().setFromObject(scene);
-  if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
-  const center = box.getCenter(new THREE.Vector3());
-  const size = box.getSize(new THREE.Vector3());
-  const reach = Math.max(size.x, size.y, size.z, 1);
-  camera.position.set(center.x - 0.3 * reach, center.y - 0.7 * reach, center.z + 0.65 * reach);
   const controls = new OrbitControls(camera, renderer.domElement);
-  controls.target.copy(center);
-  controls.update();
+  let moved = false;  // by the reader: the view is no longer framed on what it shows
+  controls.addEventListener('start', () => { moved = true; });
   const render = () => renderer.render(scene, camera);
   controls.addEventListener('change', render);
-
-  // The controls: a box per layer, the map's cut height.
-  const panel = document.getElementById('view-layers');
-  for (const [name, group] of layers) {
-    const box = element('input', { type: 'checkbox' });
-    box.checked = group.visible;
-    box.addEventListener('change', () => { group.visible = box.checked; render(); });
-    panel.append(element('label', {}, [box, ' ' + name]));
-  }
-  if (meshBox) {
-    const low = meshBox.min.z, high = meshBox.max.z;
-    cut.constant = low + 0.75 * (high - low);
-    const slider = element('input', { type: 'range', min: low, max: high + 0.01,
-                                      step: Math.max((high - low) / 100, 0.01), value: cut.constant });
-    const shown = element('span', {}, `${cut.constant.toFixed(2)} m`);
-    slider.addEventListener('input', () => {
-      cut.constant = Number(slider.value);
-      shown.textContent = `${cut.constant.toFixed(2)} m`;
-      render();
-    });
-    panel.append(element('label', {}, ['map below z ', slider, ' ', shown]));
-  }
   window.addEventListener('resize', () => {
     const w = container.clientWidth || width, h = Math.round(w * 0.6);
     renderer.setSize(w, h);
@@ -413,33 +279,261 @@ function buildView({ THREE, OrbitControls }) {
     camera.updateProjectionMatrix();
     render();
   });
-  document.getElementById('view-note').textContent = notes.join('; ');
-  render();
+  let shownLayers = new Map();  // name -> shown, kept over redraws
+  let groups = [];
+  let cutSetFor = null;  // the mesh the cut height was set for
 
-  // What the first frame drew: the pixels that are not the background, read as the page
-  // shows them (through a 2-D canvas, which does not stall WebGL as its readPixels does).
-  const w = renderer.domElement.width, h = renderer.domElement.height;
-  const probe = element('canvas', { width: w, height: h });
-  const context = probe.getContext('2d', { willReadFrequently: true });
-  context.drawImage(renderer.domElement, 0, 0);
-  const pixels = context.getImageData(0, 0, w, h).data;
-  let drawn = 0;
-  for (let i = 0; i < pixels.length; i += 4) {
-    if (Math.abs(pixels[i] - BACKGROUND[0]) > 8 || Math.abs(pixels[i + 1] - BACKGROUND[1]) > 8 ||
-        Math.abs(pixels[i + 2] - BACKGROUND[2]) > 8) ++drawn;
-  }
-  document.body.dataset.viewPixels = String(drawn);
-  document.body.dataset.viewPixelsTotal = String(w * h);
+  const redraw = () => {
+    const step = data.position_step_m;
+    for (const group of groups) {
+      scene.remove(group);
+      group.traverse((o) => { o.geometry?.dispose(); o.material?.dispose(); });
+    }
+    const layers = [];  // [name, group, shown, swatch colour or null]
+    const notes = [];
+
+    // The merged map, coloured by robot, cut above a height so that one sees inside.
+    let meshBox = null;
+    if (data.mesh) {
+      const m = data.mesh;
+      const geometry = new THREE.BufferGeometry();
+      const positions = undelta(m.position_deltas, 3).map((v) => v * step);
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+      const colors = new Float32Array(m.colors.length * 3);
+      const palette = m.palette.map(linear);
+      m.colors.forEach((p, i) => {
+        colors[3 * i] = palette[p].r; colors[3 * i + 1] = palette[p].g; colors[3 * i + 2] = palette[p].b;
+      });
+      geometry.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+      const triangles = undelta(m.triangle_deltas, 1);
+      geometry.setIndex(triangles);
+      geometry.computeVertexNormals();
+      geometry.computeBoundingBox();
+      meshBox = geometry.boundingBox;
+      const material = new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide,
+                                                       clippingPlanes: [cut] });
+      const group = new THREE.Group();
+      group.add(new THREE.Mesh(geometry, material));
+      layers.push(['map', group, true, null]);
+      notes.push(`map: ${triangles.length / 3} triangles (of ${m.source_triangles}, vertices ` +
+                 `clustered on ${m.cell_m} m cells)`);
+    }
+
+    // Trajectories over the map (drawn last, not hidden by it), in a dark shade of the robot's
+    // colour, which its own patches are drawn in: true solid, estimated (odometry) dashed,
+    // corrected (by alignment) or localized (by vision) in a light shade.
+    const kinds = { true: 'true trajectories', estimated: 'estimated (odometry)',
+                    corrected: 'corrected (alignment)', localized: 'localized (vision)' };
+    const byKind = {};
+    let points = 0, sourcePoints = 0;
+    for (const t of data.trajectories) {
+      const positions = undelta(t.position_deltas, 3).map((v, i) => v * step + (i % 3 === 2 ? 0.1 : 0));
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+      const color = linear(data.robots[t.robot].color);
+      const dark = color.clone().lerp(new THREE.Color(0, 0, 0), 0.55);
+      const line_style = { depthTest: false, transparent: true };
+      let material;
+      if (t.kind === 'estimated') {
+        material = new THREE.LineDashedMaterial({ color: dark, dashSize: 0.25, gapSize: 0.15, ...line_style });
+      } else if (t.kind === 'corrected' || t.kind === 'localized') {
+        material = new THREE.LineBasicMaterial({ color: color.clone().lerp(new THREE.Color(1, 1, 1), 0.6),
+                                                 ...line_style });
+      } else {
+        material = new THREE.LineBasicMaterial({ color: dark, ...line_style });
+      }
+      const line = new THREE.Line(geometry, material);
+      line.renderOrder = 1;
+      if (t.kind === 'estimated') line.computeLineDistances();
+      (byKind[t.kind] ??= new THREE.Group()).add(line);
+      points += positions.length / 3;
+      sourcePoints += t.source_points;
+    }
+    for (const [kind, label] of Object.entries(kinds)) {
+      if (byKind[kind]) layers.push([label, byKind[kind], kind !== 'corrected', null]);
+    }
+    if (data.trajectories.length) {
+      notes.push(`trajectories: ${points} points (of ${sourcePoints}, within ` +
+                 `${data.trajectory_tolerance_m} m of the rest)`);
+    }
+
+    // Markers: a dot and, for views, an arrow along the yaw.
+    const markerLayer = (markers, size, arrow_m) => {
+      const group = new THREE.Group();
+      for (let robot = 0; robot < data.robots.length; ++robot) {
+        const mine = markers.filter((m) => m.robot === robot);
+        if (!mine.length) continue;
+        const color = linear(data.robots[robot].color).lerp(new THREE.Color(0, 0, 0), 0.55);
+        const over = { depthTest: false, transparent: true };
+        const dots = [], arrows = [];
+        for (const m of mine) {
+          const [x, y, z] = m.position.map((v) => v * step);
+          dots.push(x, y, z + 0.1);
+          if (arrow_m > 0) {
+            arrows.push(x, y, z + 0.1, x + arrow_m * Math.cos(m.yaw), y + arrow_m * Math.sin(m.yaw), z + 0.1);
+          }
+        }
+        const dotGeometry = new THREE.BufferGeometry();
+        dotGeometry.setAttribute('position', new THREE.Float32BufferAttribute(dots, 3));
+        const dotsObject = new THREE.Points(dotGeometry, new THREE.PointsMaterial({ color, size, ...over }));
+        dotsObject.renderOrder = 2;
+        group.add(dotsObject);
+        if (arrows.length) {
+          const arrowGeometry = new THREE.BufferGeometry();
+          arrowGeometry.setAttribute('position', new THREE.Float32BufferAttribute(arrows, 3));
+          const arrowsObject = new THREE.LineSegments(arrowGeometry,
+                                                      new THREE.LineBasicMaterial({ color, ...over }));
+          arrowsObject.renderOrder = 2;
+          group.add(arrowsObject);
+        }
+      }
+      return group;
+    };
+    if (data.intentions.length) {
+      layers.push(['planned views (intentions)', markerLayer(data.intentions, 0.3, 0.5), false, null]);
+    }
+    if (data.objects.length) {
+      layers.push(['found objects', markerLayer(data.objects, 0.35, 0), true, null]);
+    }
+    for (const [name, group, shown] of layers) {
+      group.visible = shownLayers.has(name) ? shownLayers.get(name) : shown;
+      scene.add(group);
+    }
+    groups = layers.map(([, group]) => group);
+
+    if (!moved) {
+      const box = new THREE.Box3().setFromObject(scene);
+      if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
+      const center = box.getCenter(new THREE.Vector3());
+      const size = box.getSize(new THREE.Vector3());
+      const reach = Math.max(size.x, size.y, size.z, 1);
+      camera.position.set(center.x - 0.3 * reach, center.y - 0.7 * reach, center.z + 0.65 * reach);
+      controls.target.copy(center);
+      controls.update();
+    }
+
+    // The controls: a box per layer, the map's cut height.
+    const panel = document.getElementById('view-layers');
+    panel.replaceChildren();
+    for (const [name, group] of layers) {
+      const box = element('input', { type: 'checkbox' });
+      box.checked = group.visible;
+      box.addEventListener('change', () => {
+        group.visible = box.checked;
+        shownLayers.set(name, box.checked);
+        render();
+      });
+      panel.append(element('label', {}, [box, ' ' + name]));
+    }
+    if (meshBox) {
+      const low = meshBox.min.z, high = meshBox.max.z;
+      if (cutSetFor !== data.mesh) cut.constant = low + 0.75 * (high - low);
+      cutSetFor = data.mesh;
+      const slider = element('input', { type: 'range', min: low, max: high + 0.01,
+                                        step: Math.max((high - low) / 100, 0.01), value: cut.constant });
+      const shown = element('span', {}, `${cut.constant.toFixed(2)} m`);
+      slider.addEventListener('input', () => {
+        cut.constant = Number(slider.value);
+        shown.textContent = `${cut.constant.toFixed(2)} m`;
+        render();
+      });
+      panel.append(element('label', {}, ['map below z ', slider, ' ', shown]));
+    }
+    document.getElementById('view-note').textContent = notes.join('; ');
+    render();
+
+    // What the first frame drew: the pixels that are not the background, read as the page
+    // shows them (through a 2-D canvas, which does not stall WebGL as its readPixels does).
+    const w = renderer.domElement.width, h = renderer.domElement.height;
+    const probe = element('canvas', { width: w, height: h });
+    const context = probe.getContext('2d', { willReadFrequently: true });
+    context.drawImage(renderer.domElement, 0, 0);
+    const pixels = context.getImageData(0, 0, w, h).data;
+    let drawn = 0;
+    for (let i = 0; i < pixels.length; i += 4) {
+      if (Math.abs(pixels[i] - BACKGROUND[0]) > 8 || Math.abs(pixels[i + 1] - BACKGROUND[1]) > 8 ||
+          Math.abs(pixels[i + 2] - BACKGROUND[2]) > 8) ++drawn;
+    }
+    document.body.dataset.viewPixels = String(drawn);
+    document.body.dataset.viewPixelsTotal = String(w * h);
+  };
+  redraw();
+  return { redraw };
 }
 
 // ---------------------------------------------------------------------------------------------
 
-document.body.append(buildHeader(), buildViewSection());
-const plots = buildPlots();
+// ---------------------------------------------------------------------------------------------
+// A live page (`hobos explore --serve`): served by HOBOS, it connects back to the server and
+// draws itself again with each update. What tests read back:
+//   <body data-live="connecting|open|ended|closed" data-live-updates="N"
+//         data-live-time-s="T" (the last update's simulated time) data-live-first-time-s="T0">
+
+let header = buildHeader();
+let plots = buildPlots();
+let metrics = buildMetrics();
+const liveNote = element('p', { class: 'note live', id: 'live-status' });
+document.body.append(header, liveNote, buildViewSection());
 if (plots) document.body.append(plots);
-document.body.append(buildMetrics());
+document.body.append(metrics);
+let view = null;
+
+// Header, plots and table again from `data`, and the view's layers.
+function redraw() {
+  const newHeader = buildHeader(), newPlots = buildPlots(), newMetrics = buildMetrics();
+  header.replaceWith(newHeader);
+  if (plots && newPlots) plots.replaceWith(newPlots);
+  else if (plots) plots.remove();
+  else if (newPlots) metrics.before(newPlots);
+  metrics.replaceWith(newMetrics);
+  [header, plots, metrics] = [newHeader, newPlots, newMetrics];
+  if (view) view.redraw();
+}
+
+function connectLive() {
+  if (!data.live) return;
+  const live = document.body.dataset;
+  if (location.protocol !== 'http:' && location.protocol !== 'https:') {
+    liveNote.textContent = 'A live page: open it from the address `hobos explore --serve` gave.';
+    return;
+  }
+  live.live = 'connecting';
+  live.liveUpdates = '0';
+  liveNote.textContent = 'Live: connecting to the mission\u2026';
+  const scheme = location.protocol === 'https:' ? 'wss' : 'ws';
+  const socket = new WebSocket(`${scheme}://${location.host}/live`);
+  socket.addEventListener('open', () => {
+    live.live = 'open';
+    liveNote.textContent = 'Live: waiting for the mission\u2019s first update\u2026';
+  });
+  socket.addEventListener('message', (event) => {
+    const message = JSON.parse(event.data);
+    if (message.type !== 'report') return;
+    data = checkedData(message.data);
+    live.liveUpdates = String(Number(live.liveUpdates) + 1);
+    live.liveTimeS = String(message.time_s);
+    if (live.liveFirstTimeS === undefined) live.liveFirstTimeS = String(message.time_s);
+    if (message.final) {
+      live.live = 'ended';
+      liveNote.textContent = `The mission ended at ${formatValue(message.time_s)} s ` +
+                             'simulated: this is its final report.';
+    } else {
+      liveNote.textContent = `Live: ${formatValue(message.time_s)} s simulated ` +
+                             `(update ${live.liveUpdates}); the map comes when the mission ends.`;
+    }
+    redraw();
+  });
+  socket.addEventListener('close', () => {
+    if (live.live === 'ended') return;
+    live.live = 'closed';
+    liveNote.textContent = 'The connection to the mission closed: this page holds its last ' +
+                           'update. The report is report.html in the mission\u2019s folder.';
+  });
+}
+
+connectLive();
 try {
-  buildView(await loadThree());
+  view = buildView(await loadThree());
   document.body.dataset.status = 'ready';
 } catch (error) {
   document.body.dataset.status = 'error';

@@ -25,6 +25,7 @@
 #include "hobos/mission/scavenge_outputs.h"
 #include "hobos/mission/scavenge_report.h"
 #include "hobos/sim/mesh_shapes.h"
+#include "support/small_mission.h"
 #include "support/temp_folder.h"
 #include "support/two_rooms.h"
 
@@ -42,21 +43,7 @@ std::string readText(const fs::path& path) {
   return s.str();
 }
 
-// The smallest exploration of test_explore_mission.cpp (two robots, two small rooms), with
-// patch alignment for the corrected trajectories and HOBOSnet on ideal links for the traffic.
-ExploreMissionConfig smallMission() {
-  ExploreMissionConfig config;
-  config.robots = 2;
-  config.camera.width_px = 160;
-  config.camera.height_px = 128;
-  config.agent.map.voxel_size_m = 0.1f;
-  config.agent.map.integrator.truncation_m = 0.3f;
-  config.agent.visible.pixel_stride = 2;
-  config.agent.marking = explore::ViewMode::kVisibility;
-  config.agent.align_patches = true;
-  config.max_time_s = 120.0;
-  return config;
-}
+using test::smallMission;
 
 struct Browser {
   int exit_code = -1;
@@ -402,9 +389,10 @@ TEST(ReportPage, ChromiumSeesAnEmptyViewAndThePagesErrors) {
   EXPECT_EQ(tableCell(empty.dom.substr(empty.dom.rfind("</script>")), "sim_time_s"), "12.5");
 
   std::string html = reportPageHtml(page);
-  const std::size_t version = html.find(",\"version\":1}");  // the last key
+  const std::string ours = ",\"version\":" + std::to_string(kReportFormatVersion) + "}";
+  const std::size_t version = html.find(ours);  // the last key
   ASSERT_NE(version, std::string::npos);
-  html.replace(version, 13, ",\"version\":99}");
+  html.replace(version, ours.size(), ",\"version\":99}");
   {
     std::ofstream out(folder.path() / "other_version.html");
     out << html;

@@ -43,7 +43,8 @@ bool ExploreMissionConfig::isValid(std::string* error) const {
 }
 
 ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMissionConfig& config,
-                                       const ExploreProgress& progress) {
+                                       const ExploreProgress& progress,
+                                       const ExploreObserver& observer) {
   std::string error;
   if (!config.isValid(&error)) throw InputError("invalid exploration mission: " + error);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -124,6 +125,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       result.robots[i].samples.push_back(sample);
     }
   };
+  if (observer) observer(result);
   while (true) {
     const double now = clock.now_s();
     // What was sent during the last step, counted once.
@@ -212,6 +214,7 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
       sampleCoverage();
       const CoverageSample& last = result.coverage.back();
       if (progress) progress(last.time_s, config.stop_on_truth ? last.truth : last.grid);
+      if (observer) observer(result);
       if ((config.stop_on_truth ? last.truth : last.grid) >= config.stop_coverage) {
         result.stop_time_s = last.time_s;
         result.end_reason = std::string(config.stop_on_truth ? "ground-truth" : "grid") +
@@ -227,8 +230,10 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     if (clock.now_s() >= config.max_time_s) {
       result.end_reason = "time limit reached";
       // The coverage and traffic at the end, when the last sample was earlier.
-      if (result.coverage.empty() || result.coverage.back().time_s < clock.now_s())
+      if (result.coverage.empty() || result.coverage.back().time_s < clock.now_s()) {
         sampleCoverage();
+        if (observer) observer(result);
+      }
       break;
     }
   }

@@ -145,10 +145,18 @@ struct ExploreMissionResult {
 
 using ExploreProgress = std::function<void(double sim_time_s, double grid_coverage)>;
 
+// Watches the mission as it goes: called once before the first step and then at each coverage
+// sample, on the mission's thread, with the result so far. It holds the robots' names, the
+// coverage samples, each robot's samples and its true and estimated trajectories; the maps,
+// planned views, alignments, network totals and end fields are filled only at the end. An
+// observer that takes long slows the mission: it should copy what it needs and return.
+using ExploreObserver = std::function<void(const ExploreMissionResult& so_far)>;
+
 // Throws InputError when the world or config does not allow the mission (a box that does
 // not contain the robots, a start in collision, too few starts).
 [[nodiscard]] ExploreMissionResult runExploreMission(const sim::World& world,
                                                      const ExploreMissionConfig& config,
-                                                     const ExploreProgress& progress = {});
+                                                     const ExploreProgress& progress = {},
+                                                     const ExploreObserver& observer = {});
 
 }  // namespace hobos::mission

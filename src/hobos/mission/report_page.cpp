@@ -13,9 +13,6 @@ namespace hobos::mission {
 
 namespace {
 
-// The page's data format; report.js refuses others.
-constexpr int kReportDataVersion = 1;
-
 bool fail(std::string* error, const std::string& message) {
   if (error) *error = message;
   return false;
@@ -144,7 +141,8 @@ nlohmann::json pageData(const ReportPage& page, const ReportPageConfig& config) 
                             {"source_points", t.positions_world.size()},
                             {"position_deltas", deltas(steps(kept, config.position_step_m), 3)}});
   }
-  return {{"version", kReportDataVersion},
+  return {{"version", kReportFormatVersion},
+          {"live", page.live},
           {"title", page.title},
           {"three_version", report_assets::threeVersion()},
           {"position_step_m", config.position_step_m},
@@ -257,11 +255,33 @@ bool ReportPageConfig::isValid(std::string* error) const {
   return true;
 }
 
-std::string reportPageHtml(const ReportPage& page, const ReportPageConfig& config) {
+std::string reportPageData(const ReportPage& page, const ReportPageConfig& config) {
   std::string error;
   if (!config.isValid(&error) || !page.isValid(&error)) throw InputError(error);
+  return scriptSafeJson(pageData(page, config));
+}
+
+std::optional<int> reportFormatVersion(std::string_view html) {
+  const std::string_view head = html.substr(0, html.find("</head>"));
+  constexpr std::string_view kMeta = "<meta name=\"hobos-report-version\" content=\"";
+  const std::size_t at = head.find(kMeta);
+  if (at == std::string_view::npos) return std::nullopt;
+  const std::size_t begin = at + kMeta.size();
+  const std::size_t end = head.find('"', begin);
+  if (end == std::string_view::npos || end == begin || end - begin > 6) return std::nullopt;
+  int version = 0;
+  for (char c : head.substr(begin, end - begin)) {
+    if (c < '0' || c > '9') return std::nullopt;
+    version = 10 * version + (c - '0');
+  }
+  return version;
+}
+
+std::string reportPageHtml(const ReportPage& page, const ReportPageConfig& config) {
+  const std::string data = reportPageData(page, config);
   std::ostringstream html;
   html << "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+       << "<meta name=\"hobos-report-version\" content=\"" << kReportFormatVersion << "\">\n"
        << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
        << "<title>" << escapeHtml(page.title) << "</title>\n"
        << "<style>\n"
@@ -270,8 +290,7 @@ std::string reportPageHtml(const ReportPage& page, const ReportPageConfig& confi
        << report_assets::pageErrorCapture() << "</script>\n"
        << "</head>\n<body data-status=\"loading\">\n"
        << "<noscript>This report needs JavaScript.</noscript>\n"
-       << "<script type=\"application/json\" id=\"report-data\">"
-       << scriptSafeJson(pageData(page, config))
+       << "<script type=\"application/json\" id=\"report-data\">" << data
        << "</script>\n"
        // three.js as text: report.js makes modules of it (no network, no files beside it).
        << "<script type=\"text/plain\" id=\"three-core\">" << report_assets::threeCoreModule()

@@ -11,12 +11,19 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hobos/core/mesh.h"
 #include "hobos/core/types.h"
 
 namespace hobos::mission {
+
+// The page's format. The page carries it twice: in its head, as
+// <meta name="hobos-report-version" content="N"> (what `hobos view` checks before it serves
+// a folder), and in its data, which report.js refuses when it is another version. Version 2
+// added the meta and live pages; pages of version 1 carry no meta.
+inline constexpr int kReportFormatVersion = 2;
 
 struct ReportRobot {
   std::string name;
@@ -66,6 +73,9 @@ struct ReportPage {
   std::vector<ReportMarker> objects;
   std::vector<ReportPlot> plots;
   nlohmann::json metrics;  // as the mission wrote metrics.json (an object)
+  // A live page (`hobos explore --serve`): served by a ReportServer, it connects back to it by
+  // WebSocket (/live) and redraws itself with each update (report_server.h).
+  bool live = false;
 
   // Says what is wrong (an index out of range, a series whose times and values differ in
   // length or are not finite, ...).
@@ -89,6 +99,16 @@ struct ReportPageConfig {
 // The page as text. Throws InputError when the page or the config is not valid.
 [[nodiscard]] std::string reportPageHtml(const ReportPage& page,
                                          const ReportPageConfig& config = {});
+
+// The page's data alone, as JSON text (what the page embeds, and what a live page receives
+// in each update). Throws InputError when the page or the config is not valid.
+[[nodiscard]] std::string reportPageData(const ReportPage& page,
+                                         const ReportPageConfig& config = {});
+
+// The format version a page carries in its head (kReportFormatVersion when this HOBOS wrote
+// it), or nullopt when it carries none (an older HOBOS, or not a report page). Reads only
+// what comes before </head>.
+[[nodiscard]] std::optional<int> reportFormatVersion(std::string_view html);
 
 // Writes reportPageHtml(page, config) to `file` (whole or not at all). Throws InputError
 // naming what is wrong, or the file when it cannot be written.
