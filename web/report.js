@@ -279,7 +279,7 @@ function buildView({ THREE, OrbitControls }) {
     camera.updateProjectionMatrix();
     render();
   });
-  let shownLayers = new Map();  // name -> shown, kept over redraws
+  const shownLayers = new Map();  // name -> shown, kept over redraws
   let groups = [];
   let cutSetFor = null;  // the mesh the cut height was set for
 
