@@ -236,9 +236,12 @@ std::string robotStartProblem(const sim::RayCaster& caster, const sim::WorldMesh
       }
     }
   }
-  // Inside a closed solid: every ray (horizontal, up and down) leaves through a back face.
+  // Inside a closed solid: every horizontal ray leaves through a back face. Not up or down: a
+  // solid standing on the floor (or reaching the ceiling) has its bottom (top) face in the
+  // floor's (ceiling's) plane, and which of two coplanar faces a ray meets first is up to the
+  // ray caster's tree.
   const Vec3d center = start.position_world + Vec3d(0, 0, kCheckHeights_m[1]);
-  std::vector<Vec3d> directions = {Vec3d::UnitZ(), -Vec3d::UnitZ()};
+  std::vector<Vec3d> directions;
   for (int i = 0; i < 16; ++i)
     directions.emplace_back(std::cos(2.0 * M_PI * i / 16), std::sin(2.0 * M_PI * i / 16), 0.0);
   std::string solid;
