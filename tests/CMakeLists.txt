@@ -30,6 +30,14 @@ if(TARGET test_mission)
   target_compile_definitions(test_mission PRIVATE HOBOS_CLI="$<TARGET_FILE:hobos>")
 endif()
 
+# The export tests read map_server's YAML with yaml-cpp, as map_server does
+# (support/export_readers.h).
+foreach(layer io mission)
+  if(TARGET test_${layer})
+    target_link_libraries(test_${layer} PRIVATE yaml-cpp)
+  endif()
+endforeach()
+
 # The sensor tests count SIFT keypoints in simulated colour images.
 if(TARGET test_sim)
   target_link_libraries(test_sim PRIVATE opencv_features2d)
