@@ -12,6 +12,8 @@
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/sim/demo_world.h"
+#include "support/export_readers.h"
+#include "support/metrics_csv_check.h"
 #include "support/temp_folder.h"
 
 namespace hobos::mission {
@@ -69,6 +71,23 @@ TEST(MapJob, DemoRoomMappedOnTheTruthAndWrittenOut) {
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir / "out" / "patches"))
     ++patch_files;
   EXPECT_EQ(patch_files, result.patches);
+
+  // map.glb: the same mesh, Y-up; stats.csv: every figure of stats.json.
+  const test::GlbFile glb = test::readGlbFile(dir / "out" / "map.glb");
+  const nlohmann::json& primitive = glb.json.at("meshes").at(0).at("primitives").at(0);
+  const auto positions =
+      test::glbAccessor(glb, primitive.at("attributes").at("POSITION").get<std::size_t>());
+  const auto indices = test::glbAccessor(glb, primitive.at("indices").get<std::size_t>());
+  ASSERT_EQ(positions.size(), mesh.vertices.size());
+  for (std::size_t i = 0; i < positions.size(); i += 97) {
+    EXPECT_EQ(float(positions[i][0]), mesh.vertices[i].x());
+    EXPECT_EQ(float(positions[i][1]), mesh.vertices[i].z());
+    EXPECT_EQ(float(positions[i][2]), -mesh.vertices[i].y());
+  }
+  ASSERT_EQ(indices.size(), 3 * mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); f += 89)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(indices[3 * f + k][0], mesh.triangles[f][k]);
+  test::expectMetricsCsvHoldsJson(dir / "out" / "stats.json", dir / "out" / "stats.csv");
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/gltf_writer.h"
+#include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
 #include "hobos/io/trajectory_file.h"
 #include "hobos/mission/explore_report.h"
@@ -76,6 +78,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writePly(robot_dir / "map.ply", run.mesh);
+    io::writeGlb(robot_dir / "map.glb", run.mesh, run.name);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
@@ -113,6 +116,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
                       {"alignment", alignment}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
+  io::writeGlb(dir / "map.glb", result.merged_mesh);
   std::ostringstream csv;
   csv << "time_s,grid_coverage,truth_coverage\n";
   for (const CoverageSample& s : result.coverage)
@@ -165,8 +169,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
   };
-  io::writeFileAtomically(dir / "metrics.json",
-                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  io::writeMetricsFiles(dir / "metrics.json", metrics);
   writeReportPage(dir / "report.html", exploreReportPage(result, metrics));
 }
 

@@ -3,8 +3,9 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
-#include "hobos/io/atomic_file.h"
+#include "hobos/io/gltf_writer.h"
 #include "hobos/io/map_file.h"
+#include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
 
 namespace hobos::mission {
@@ -74,6 +75,7 @@ void writeMapOutputs(const std::filesystem::path& dir, const manifold::ManifoldM
   start = Clock::now();
   for (const auto& [name, mesh] : patch_meshes) io::writePly(dir / "patches" / name, mesh);
   io::writePly(dir / "map.ply", merged);
+  io::writeGlb(dir / "map.glb", merged);
   io::saveMap(dir / "map.hmap", map);
   result.map_file_bytes = std::filesystem::file_size(dir / "map.hmap");
   result.seconds.write_s = secondsSince(start);
@@ -107,8 +109,7 @@ void writeMapOutputs(const std::filesystem::path& dir, const manifold::ManifoldM
         {"patch_max_frames", m.lifetime.max_frames},
         {"filter_min_weight", m.filter_min_weight}}},
   };
-  io::writeFileAtomically(dir / "stats.json",
-                          [&](std::ostream& out) { out << stats.dump(2) << "\n"; });
+  io::writeMetricsFiles(dir / "stats.json", stats);
 }
 
 }  // namespace hobos::mission

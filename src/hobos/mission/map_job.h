@@ -43,8 +43,9 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 MapJobResult integrateSequence(const io::RgbdSequence& sequence, const MapJobConfig& config,
                                manifold::ManifoldMap& map, const Progress& progress = {});
 
-// Writes into `dir`: map.ply (all patches, coloured by robot), patches/patch_R_P.ply,
-// map.hmap (the manifold map file) and stats.json. Fills the mesh and write figures.
+// Writes into `dir`: map.ply and map.glb (all patches, coloured by robot),
+// patches/patch_R_P.ply, map.hmap (the manifold map file), stats.json and stats.csv. Fills the
+// mesh and write figures.
 void writeMapOutputs(const std::filesystem::path& dir, const manifold::ManifoldMap& map,
                      const MapJobConfig& config, MapJobResult& result);
 

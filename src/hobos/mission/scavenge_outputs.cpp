@@ -5,8 +5,10 @@
 #include <sstream>
 
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/csv.h"
 #include "hobos/io/image_file.h"
 #include "hobos/io/map_server_file.h"
+#include "hobos/io/metrics_csv.h"
 #include "hobos/io/trajectory_file.h"
 #include "hobos/mission/scavenge_floor_plan.h"
 #include "hobos/mission/scavenge_report.h"
@@ -71,9 +73,10 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
          {"estimated_world", o.found ? vec(o.estimated_world) : nlohmann::json(nullptr)},
          {"true_world", vec(o.true_world)},
          {"error_m", o.found ? nlohmann::json(o.error_m) : nlohmann::json(nullptr)}});
-    csv << o.name << "," << o.found << "," << (o.found ? o.time_s : 0.0) << "," << robot << ","
-        << o.estimated_world.x() << "," << o.estimated_world.y() << "," << o.true_world.x() << ","
-        << o.true_world.y() << "," << (o.found ? o.error_m : 0.0) << "\n";
+    csv << io::csvField(o.name) << "," << o.found << "," << (o.found ? o.time_s : 0.0) << ","
+        << io::csvField(robot) << "," << o.estimated_world.x() << "," << o.estimated_world.y()
+        << "," << o.true_world.x() << "," << o.true_world.y() << "," << (o.found ? o.error_m : 0.0)
+        << "\n";
   }
   const std::string csv_text = csv.str();
   io::writeFileAtomically(dir / "objects.csv", [&](std::ostream& out) { out << csv_text; });
@@ -176,8 +179,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
       {"wall_time_s", result.wall_time_s},
   };
   if (config.floor_plan) metrics["floor_plan"] = config.floor_plan_name;  // else the world's slice
-  io::writeFileAtomically(dir / "metrics.json",
-                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  io::writeMetricsFiles(dir / "metrics.json", metrics);
   // The plan the robots were given, as map_server reads it.
   io::writeMapServer(dir / "floor_plan.yaml",
                      squaresAsMapServer(result.floor_plan, config.plan_square_m,

@@ -4,7 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/gltf_writer.h"
 #include "hobos/io/image_file.h"
+#include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
 #include "hobos/io/trajectory_file.h"
 
@@ -72,6 +74,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writePly(robot_dir / "map.ply", run.mesh);
+    io::writeGlb(robot_dir / "map.glb", run.mesh, run.name);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
@@ -98,6 +101,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
                              : 0.0}}}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
+  io::writeGlb(dir / "map.glb", result.merged_mesh);
   for (const SavedFrame& frame : result.saved) {
     const std::string stem =
         result.robots[std::size_t(frame.robot)].name + "_depth_" + std::to_string(frame.frame);
@@ -123,8 +127,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
       {"metrics_wall_s", result.metrics_wall_s},
       {"real_time_factor", result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0},
   };
-  io::writeFileAtomically(dir / "metrics.json",
-                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  io::writeMetricsFiles(dir / "metrics.json", metrics);
 }
 
 }  // namespace hobos::mission

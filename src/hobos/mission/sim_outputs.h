@@ -1,6 +1,7 @@
 #pragma once
-// What `hobos sim` writes: each robot's map and the merged map as PLY, the kept depth
-// images as PNG, trajectories (true and estimated) in TUM format, and metrics.json.
+// What `hobos sim` writes: each robot's map and the merged map as PLY and GLB, the kept depth
+// images as PNG, trajectories (true and estimated) in TUM format, and metrics.json with
+// metrics.csv beside it.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
