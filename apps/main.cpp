@@ -1,5 +1,6 @@
 // The `hobos` command line: parsing and printing only; the work is in the library.
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@
 #include "hobos/mission/explore_outputs.h"
 #include "hobos/mission/fleet_config.h"
 #include "hobos/mission/map_job.h"
+#include "hobos/mission/progress_bar.h"
 #include "hobos/mission/robot_process.h"
 #include "hobos/mission/scavenge_experiment.h"
 #include "hobos/mission/scavenge_outputs.h"
@@ -34,37 +36,45 @@ using namespace hobos;
 
 namespace {
 
-// A one-line progress bar on stderr (redrawn in place on a terminal, every 10% otherwise).
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2)) {}
-  // `note`: shown after the counts (e.g. what else has been done).
-  void operator()(std::size_t done, std::size_t total, const std::string& note = "") {
-    const int percent = total ? int(100 * done / total) : 100;
-    if (!tty_ && percent / 10 == last_decile_ && done != total) return;
-    last_decile_ = percent / 10;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int filled = percent * 30 / 100;
-    std::fprintf(stderr, "%s%s [%.*s%*s] %3d%% %zu/%zu %s %.1f s%s", tty_ ? "\r" : "",
-                 label_.c_str(), filled, "##############################", 30 - filled, "", percent,
-                 done, total, note.c_str(), elapsed, (tty_ && done != total) ? "" : "\n");
-    std::fflush(stderr);
-    open_line_ = tty_ && done != total;
-  }
-  // Ends the bar's line when the work stopped short of its total.
-  void finish() {
-    if (open_line_) std::fputc('\n', stderr);
-    open_line_ = false;
-  }
+// Progress on stderr (mission/progress_bar.h): a bar redrawn in place on a terminal, a plain
+// line every 10 s otherwise, nothing with --quiet.
+bool quiet = false;
 
- private:
-  std::string label_;
-  bool tty_;
-  int last_decile_ = -1;
-  bool open_line_ = false;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
+mission::ProgressBar progressBar(std::string label) {
+  mission::ProgressBarConfig config;
+  config.redraw_in_place = ::isatty(2);
+  winsize size{};
+  if (config.redraw_in_place && ::ioctl(2, TIOCGWINSZ, &size) == 0 && size.ws_col > 0)
+    config.max_width = size.ws_col;
+  const auto start = std::chrono::steady_clock::now();
+  return mission::ProgressBar(
+      std::move(label), config,
+      [](std::string_view text) {
+        if (quiet) return;
+        std::fwrite(text.data(), 1, text.size(), stderr);
+        std::fflush(stderr);
+      },
+      [start] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      });
+}
+
+// "sim 41.0 s of 900 s | coverage 34.5% of 90%"
+std::string coverageStatus(double sim_time_s, double max_time_s, double coverage,
+                           double stop_coverage) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "sim %.1f s of %.0f s | coverage %.1f%% of %.0f%%", sim_time_s,
+                max_time_s, 100.0 * coverage, 100.0 * stop_coverage);
+  return text;
+}
+
+// "sim 41.0 s of 900 s | found 1/2"
+std::string foundStatus(const mission::ScavengeProgressInfo& p, double max_time_s) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "sim %.1f s of %.0f s | found %d/%d", p.sim_time_s, max_time_s,
+                p.objects_found, p.objects);
+  return text;
+}
 
 // --world and --world-seed, as every command that loads a world has them.
 void addWorldOptions(CLI::App& cmd, std::string& world, std::uint64_t& world_seed,
@@ -90,11 +100,13 @@ fs::path writeDemoDataset(const fs::path& out, int frames) {
   const PinholeIntrinsics K = sim::demoCamera();
   const std::vector<Transform> poses = sim::demoTrajectory(frames);
   io::writeSevenScenesIntrinsics(dir, K);
-  ProgressBar bar("rendering demo");
+  mission::ProgressBar bar = progressBar("rendering demo");
   for (std::size_t i = 0; i < poses.size(); ++i) {
     io::writeSevenScenesFrame(dir, i, scene.renderDepth(K, poses[i]), poses[i]);
-    bar(i + 1, poses.size());
+    bar.update(double(i + 1) / double(poses.size()),
+               "frame " + std::to_string(i + 1) + "/" + std::to_string(poses.size()));
   }
+  bar.finish(std::to_string(poses.size()) + " frames");
   return dir;
 }
 
@@ -211,8 +223,13 @@ int runMap(const MapOptions& o) {
               sequence->intrinsics().width_px, sequence->intrinsics().height_px);
 
   manifold::ManifoldMap map(config.robot, config.map);
-  ProgressBar bar("mapping");
-  mission::MapJobResult result = mission::integrateSequence(*sequence, config, map, std::ref(bar));
+  mission::ProgressBar bar = progressBar("mapping");
+  mission::MapJobResult result =
+      mission::integrateSequence(*sequence, config, map, [&](std::size_t done, std::size_t total) {
+        bar.update(total ? double(done) / double(total) : 1.0,
+                   "frame " + std::to_string(done) + "/" + std::to_string(total));
+      });
+  bar.finish(std::to_string(result.frames) + " frames");
   mission::writeMapOutputs(o.out, map, config, result);
 
   std::printf(
@@ -307,10 +324,15 @@ int runSim(const SimOptions& o) {
   config.map.integrator.truncation_m = o.truncation_m;
   std::printf("world %s: %zu triangles, %d robot(s), route '%s' x%d\n", world.name.c_str(),
               world.mesh.triangles.size(), o.robots, o.route.c_str(), o.laps);
-  ProgressBar bar("simulating");
-  const mission::SimMissionResult result = mission::runSimMission(
-      world, config, [&](double, double done) { bar(std::size_t(done * 1000), 1000); });
-  bar(1000, 1000);
+  mission::ProgressBar bar = progressBar("simulating");
+  const mission::SimMissionResult result =
+      mission::runSimMission(world, config, [&](double sim_time_s, double route_done) {
+        char status[64];
+        std::snprintf(status, sizeof(status), "sim %.1f s | route %.0f%%", sim_time_s,
+                      100.0 * route_done);
+        bar.update(route_done, status);
+      });
+  bar.finish("sim " + std::to_string(int(std::lround(result.sim_time_s))) + " s");
   fs::create_directories(o.out);
   mission::writeSimOutputs(o.out, result, config);
   for (const mission::RobotRun& run : result.robots)
@@ -451,13 +473,14 @@ int runExplore(const ExploreOptions& o) {
       world.explore_box.max.y() - world.explore_box.min.y(),
       world.explore_box.max.z() - world.explore_box.min.z(), o.robots, o.strategy.c_str(),
       o.marking.c_str(), o.radio.c_str());
-  ProgressBar bar("exploring");
-  const auto target = std::size_t(std::lround(1000 * o.stop_coverage));
+  mission::ProgressBar bar = progressBar("exploring");
   const mission::ExploreMissionResult result =
-      mission::runExploreMission(world, config, [&](double, double coverage) {
-        bar(std::min(target, std::size_t(std::lround(1000 * coverage))), target);
+      mission::runExploreMission(world, config, [&](double sim_time_s, double coverage) {
+        bar.update(
+            mission::missionFractionDone(sim_time_s, o.max_time_s, coverage, o.stop_coverage),
+            coverageStatus(sim_time_s, o.max_time_s, coverage, o.stop_coverage));
       });
-  bar(target, target);
+  bar.finish(result.end_reason);
   mission::writeExploreOutputs(o.out, result, config);
   for (const mission::ExplorerRun& run : result.robots) {
     const auto [median, max] = mission::medianAndMax(run.nbv_times_s);
@@ -562,16 +585,21 @@ int runScavenge(const ScavengeOptions& o) {
     std::printf("floor plan %s: %d x %d cells of %g m\n", config.floor_plan_name.c_str(),
                 config.floor_plan->width, config.floor_plan->height,
                 config.floor_plan->resolution_m);
-  ProgressBar first_run("first runs (robots done)"), hunt("hunt (simulated s)");
+  mission::ProgressBar first_run = progressBar("first runs"), hunt = progressBar("hunt");
   const mission::ScavengeMissionResult result =
       mission::runScavengeMission(world, config, [&](const mission::ScavengeProgressInfo& p) {
-        if (p.phase == mission::ScavengePhase::kFirstRun)
-          first_run(std::size_t(p.first_runs_done), std::size_t(p.robots));
-        else
-          hunt(std::size_t(p.sim_time_s), std::size_t(config.max_time_s),
-               std::to_string(p.objects_found) + "/" + std::to_string(p.objects) + " found");
+        if (p.phase == mission::ScavengePhase::kFirstRun) {
+          first_run.update(
+              p.robots ? double(p.first_runs_done) / p.robots : 1.0,
+              std::to_string(p.first_runs_done) + "/" + std::to_string(p.robots) + " robots done");
+        } else {
+          first_run.finish("");
+          hunt.update(mission::missionFractionDone(p.sim_time_s, config.max_time_s, p.objects_found,
+                                                   p.objects),
+                      foundStatus(p, config.max_time_s));
+        }
       });
-  hunt.finish();
+  hunt.finish(result.end_reason);
   if (config.deployment_mode == mission::DeploymentMode::kDistributed)
     std::printf("distributed deployment: %s after %.1f s, %llu frames, %llu bytes\n",
                 result.deployment_agreed ? "agreed" : "NOT agreed", result.deployment_time_s,
@@ -647,14 +675,19 @@ void logLine(const std::string& line) {
 int runSimServer(const FleetOptions& o) {
   const mission::FleetConfig config = mission::loadFleetConfig(o.config);
   const sim::World world = loadWorld(config.world, config.world_seed);
-  ProgressBar bar("fleet exploring");
-  const auto target = std::size_t(std::lround(1000 * config.mission.stop_coverage));
+  mission::ProgressBar bar = progressBar("fleet exploring");
+  const double max_time_s = config.mission.max_time_s, stop = config.mission.stop_coverage;
   mission::SimServerEvents events;
-  events.log = logLine;
-  events.progress = [&](double, double coverage) {
-    bar(std::min(target, std::size_t(std::lround(1000 * coverage))), target);
+  events.log = [&](const std::string& line) {
+    bar.clear();
+    logLine(line);
+  };
+  events.progress = [&](double sim_time_s, double coverage) {
+    bar.update(mission::missionFractionDone(sim_time_s, max_time_s, coverage, stop),
+               coverageStatus(sim_time_s, max_time_s, coverage, stop));
   };
   const mission::FleetMissionResult fleet = mission::runSimServer(world, config, events);
+  bar.finish(fleet.mission.end_reason);
   const mission::ExploreMissionResult& result = fleet.mission;
   mission::writeExploreOutputs(o.out, result, config.mission);
   for (std::size_t i = 0; i < result.robots.size(); ++i) {
@@ -790,8 +823,11 @@ int runBenchAlign(const BenchAlignOptions& o) {
               o.yaw_walk_deg_per_sqrt_m, o.paper ? "Algorithm 1 only" : "with the pose graph");
   std::fflush(stdout);
   std::vector<mission::AlignRunSummary> done;
+  mission::ProgressBar bar = progressBar("bench align");
   const auto runs = mission::runAlignExperiment(
-      world, config, [&](const mission::AlignRunSummary& r, int n, int total) {
+      world, config,
+      [&](const mission::AlignRunSummary& r, int n, int total) {
+        bar.clear();
         std::printf("[%d/%d] seed %llu:", n, total, static_cast<unsigned long long>(r.seed));
         for (std::size_t i = 0; i < r.odometry.size(); ++i)
           std::printf(" robot %zu %.1f m, end drift %.3f m -> %.3f m;", i, r.odometry[i].length_m,
@@ -803,7 +839,14 @@ int runBenchAlign(const BenchAlignOptions& o) {
         done.push_back(r);
         io::writeFileAtomically(o.out / "runs.csv",
                                 [&](std::ostream& f) { f << mission::alignRunsCsv(done); });
+      },
+      [&](int running, int missions, double sim_time_s, double route_done) {
+        char status[96];
+        std::snprintf(status, sizeof(status), "mission %d/%d | sim %.1f s | route %.0f%%",
+                      running + 1, missions, sim_time_s, 100.0 * route_done);
+        bar.update((running + route_done) / missions, status);
       });
+  bar.finish(std::to_string(runs.size()) + " seeds");
   const std::string table = mission::alignTableMarkdown(runs);
   io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
   std::printf("\n%s\nwrote %s/runs.csv, %s/table.md and seed-*/{odometry,aligned}/\n",
@@ -863,8 +906,11 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
   config.out = o.out;
   fs::create_directories(o.out);
   std::vector<mission::ScavengeRunSummary> done;
+  mission::ProgressBar bar = progressBar("bench scavenge");
   const auto runs = mission::runScavengeExperiment(
-      world, config, [&](const mission::ScavengeRunSummary& r, int count, int total) {
+      world, config,
+      [&](const mission::ScavengeRunSummary& r, int count, int total) {
+        bar.clear();
         std::printf(
             "[%d/%d] %d robot(s), seed %llu: %d/%d found%s, %.2f m off on average; %s "
             "after %.1f s (%.0f s wall)\n",
@@ -875,7 +921,20 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
         done.push_back(r);
         const std::string csv = mission::scavengeRunsCsv(done);
         io::writeFileAtomically(o.out / "runs.csv", [&](std::ostream& f) { f << csv; });
+      },
+      [&](int running, int missions, const mission::ScavengeProgressInfo& p) {
+        const bool hunting = p.phase == mission::ScavengePhase::kHunt;
+        const double within = hunting ? mission::missionFractionDone(p.sim_time_s, o.max_time_s,
+                                                                     p.objects_found, p.objects)
+                                      : 0.0;
+        bar.update((running + within) / missions,
+                   "mission " + std::to_string(running + 1) + "/" + std::to_string(missions) +
+                       " | " +
+                       (hunting ? foundStatus(p, o.max_time_s)
+                                : "first runs " + std::to_string(p.first_runs_done) + "/" +
+                                      std::to_string(p.robots)));
       });
+  bar.finish(std::to_string(runs.size()) + " missions");
   const std::string table = mission::scavengeTableMarkdown(runs);
   io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
   std::printf("\n%s\nwrote %s/runs.csv and %s/table.md\n", table.c_str(), o.out.c_str(),
@@ -935,8 +994,11 @@ int runBenchExplore(const BenchExploreOptions& o) {
   std::string csv =
       "strategy,robots,seed,reached,time_s,distance_per_robot_m,grid_coverage,truth_coverage,"
       "nbv_median_s,nbv_max_s,collided,end_reason\n";
+  mission::ProgressBar bar = progressBar("bench explore");
   const auto runs = mission::runExploreExperiment(
-      world, config, [&](const mission::ExploreRunSummary& r, int done, int total) {
+      world, config,
+      [&](const mission::ExploreRunSummary& r, int done, int total) {
+        bar.clear();
         std::printf(
             "[%d/%d] %s, %d robot(s), seed %llu: %s at %.1f s, %.1f m per robot, truth "
             "coverage %.3f%s\n",
@@ -951,7 +1013,15 @@ int runBenchExplore(const BenchExploreOptions& o) {
                       r.nbv_median_s, r.nbv_max_s, int(r.collided), r.end_reason.c_str());
         csv += line;
         io::writeFileAtomically(o.out / "runs.csv", [&](std::ostream& f) { f << csv; });
+      },
+      [&](int running, int missions, double sim_time_s, double coverage) {
+        const double within =
+            mission::missionFractionDone(sim_time_s, o.max_time_s, coverage, o.stop_coverage);
+        bar.update((running + within) / missions,
+                   "mission " + std::to_string(running + 1) + "/" + std::to_string(missions) +
+                       " | " + coverageStatus(sim_time_s, o.max_time_s, coverage, o.stop_coverage));
       });
+  bar.finish(std::to_string(runs.size()) + " missions");
   const std::string table = mission::experimentTableMarkdown(mission::summarizeExperiment(runs));
   io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
   std::printf("\n%s\nwrote %s/runs.csv and %s/table.md\n", table.c_str(), o.out.c_str(),
@@ -964,6 +1034,8 @@ int runBenchExplore(const BenchExploreOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{"HOBOS: a fleet of robots that explores, maps and searches a space together."};
   app.require_subcommand(1);
+  app.fallthrough();  // --quiet after the command too
+  app.add_flag("-q,--quiet", quiet, "No progress bar or progress lines on stderr");
   MapOptions map_options;
   addMapCommand(app, map_options);
   SimOptions sim_options;

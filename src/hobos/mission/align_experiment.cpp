@@ -19,7 +19,8 @@ std::size_t patchesIn(const SimMissionResult& result) {
 
 std::vector<AlignRunSummary> runAlignExperiment(const sim::World& world,
                                                 const AlignExperimentConfig& config,
-                                                const AlignExperimentProgress& progress) {
+                                                const AlignExperimentProgress& progress,
+                                                const AlignMissionProgress& mission_progress) {
   std::vector<AlignRunSummary> runs;
   for (const std::uint64_t seed : config.seeds) {
     AlignRunSummary row;
@@ -28,7 +29,12 @@ std::vector<AlignRunSummary> runAlignExperiment(const sim::World& world,
     mission.seed = seed;
     for (const bool align : {false, true}) {
       mission.align_patches = align;
-      const SimMissionResult result = runSimMission(world, mission);
+      const int index = int(2 * runs.size()) + (align ? 1 : 0);
+      const int missions = int(2 * config.seeds.size());
+      const SimMissionResult result =
+          runSimMission(world, mission, [&](double sim_time_s, double route_done) {
+            if (mission_progress) mission_progress(index, missions, sim_time_s, route_done);
+          });
       if (align) {
         std::vector<align::AlignmentRecord> records;
         for (const RobotRun& run : result.robots) {

@@ -37,11 +37,16 @@ struct AlignRunSummary {
 
 using AlignExperimentProgress =
     std::function<void(const AlignRunSummary& run, int done, int total)>;
+// Within the mission running (0-based, of `missions`: two per seed, without and with
+// alignment): its simulated time and the share of the route driven.
+using AlignMissionProgress =
+    std::function<void(int mission, int missions, double sim_time_s, double route_done)>;
 
 // Throws InputError for an invalid mission (see runSimMission).
 [[nodiscard]] std::vector<AlignRunSummary> runAlignExperiment(
     const sim::World& world, const AlignExperimentConfig& config,
-    const AlignExperimentProgress& progress = {});
+    const AlignExperimentProgress& progress = {},
+    const AlignMissionProgress& mission_progress = {});
 
 // One row per seed and the medians, as a Markdown table.
 [[nodiscard]] std::string alignTableMarkdown(const std::vector<AlignRunSummary>& runs);

@@ -15,9 +15,9 @@ const char* strategyName(explore::ExploreStrategy s) {
 
 }  // namespace
 
-std::vector<ExploreRunSummary> runExploreExperiment(const sim::World& world,
-                                                    const ExploreExperimentConfig& config,
-                                                    const ExperimentProgress& progress) {
+std::vector<ExploreRunSummary> runExploreExperiment(
+    const sim::World& world, const ExploreExperimentConfig& config,
+    const ExperimentProgress& progress, const ExperimentMissionProgress& mission_progress) {
   std::vector<ExploreRunSummary> out;
   const int total = int(config.strategies.size() * config.team_sizes.size()) * config.runs;
   for (const explore::ExploreStrategy strategy : config.strategies)
@@ -28,7 +28,11 @@ std::vector<ExploreRunSummary> runExploreExperiment(const sim::World& world,
         mission.seed = config.first_seed + std::uint64_t(k);
         mission.random_starts = true;
         mission.agent.nbv.strategy = strategy;
-        const ExploreMissionResult r = runExploreMission(world, mission);
+        const int index = int(out.size());
+        const ExploreMissionResult r =
+            runExploreMission(world, mission, [&](double sim_time_s, double coverage) {
+              if (mission_progress) mission_progress(index, total, sim_time_s, coverage);
+            });
         ExploreRunSummary s;
         s.strategy = strategyName(strategy);
         s.robots = robots;

@@ -45,11 +45,15 @@ struct ExploreTableRow {
 
 using ExperimentProgress =
     std::function<void(const ExploreRunSummary& finished, int done, int total)>;
+// Within the mission running (0-based, of `missions`): its simulated time and coverage.
+using ExperimentMissionProgress =
+    std::function<void(int mission, int missions, double sim_time_s, double coverage)>;
 
 // Runs every mission (strategies x team sizes x runs) in turn.
 [[nodiscard]] std::vector<ExploreRunSummary> runExploreExperiment(
     const sim::World& world, const ExploreExperimentConfig& config,
-    const ExperimentProgress& progress = {});
+    const ExperimentProgress& progress = {},
+    const ExperimentMissionProgress& mission_progress = {});
 
 // One row per strategy and team size; gains are against the same strategy's one-robot row
 // (time: t1 / tn; distance per robot: d1 / dn). Means are over the runs that reached the

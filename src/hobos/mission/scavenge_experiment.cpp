@@ -46,9 +46,10 @@ ScavengeRunSummary summarize(const ScavengeMissionResult& r, int robots, std::ui
 
 }  // namespace
 
-std::vector<ScavengeRunSummary> runScavengeExperiment(const sim::World& world,
-                                                      const ScavengeExperimentConfig& config,
-                                                      const ScavengeExperimentProgress& progress) {
+std::vector<ScavengeRunSummary> runScavengeExperiment(
+    const sim::World& world, const ScavengeExperimentConfig& config,
+    const ScavengeExperimentProgress& progress,
+    const ScavengeMissionInExperimentProgress& mission_progress) {
   std::vector<ScavengeRunSummary> runs;
   const int total = int(config.team_sizes.size() * config.seeds.size());
   for (const int robots : config.team_sizes)
@@ -56,7 +57,11 @@ std::vector<ScavengeRunSummary> runScavengeExperiment(const sim::World& world,
       ScavengeMissionConfig mission = config.mission;
       mission.robots = robots;
       mission.seed = seed;
-      const ScavengeMissionResult result = runScavengeMission(world, mission);
+      const int index = int(runs.size());
+      const ScavengeMissionResult result =
+          runScavengeMission(world, mission, [&](const ScavengeProgressInfo& info) {
+            if (mission_progress) mission_progress(index, total, info);
+          });
       if (!config.out.empty())
         writeScavengeOutputs(
             config.out / ("robots" + std::to_string(robots) + "-seed" + std::to_string(seed)),

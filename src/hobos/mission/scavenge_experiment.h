@@ -40,11 +40,15 @@ struct ScavengeRunSummary {
 
 using ScavengeExperimentProgress =
     std::function<void(const ScavengeRunSummary& finished, int done, int total)>;
+// Within the mission running (0-based, of `missions`): what it reports (ScavengeProgressInfo).
+using ScavengeMissionInExperimentProgress =
+    std::function<void(int mission, int missions, const ScavengeProgressInfo& info)>;
 
 // Runs every mission (team sizes x seeds) in turn. Throws InputError as the mission does.
 [[nodiscard]] std::vector<ScavengeRunSummary> runScavengeExperiment(
     const sim::World& world, const ScavengeExperimentConfig& config,
-    const ScavengeExperimentProgress& progress = {});
+    const ScavengeExperimentProgress& progress = {},
+    const ScavengeMissionInExperimentProgress& mission_progress = {});
 
 // The runs as CSV, one line each.
 [[nodiscard]] std::string scavengeRunsCsv(const std::vector<ScavengeRunSummary>& runs);
