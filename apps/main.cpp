@@ -235,7 +235,8 @@ int runMap(const MapOptions& o) {
   std::printf(
       "frames %zu, patches %zu, blocks %zu, observed voxels %zu, TSDF memory %.1f MiB\n"
       "integration %.1f ms/frame (%.2f s), mesh %zu triangles (%.2f s)\n"
-      "wrote %s/map.ply, %s/patches/, %s/map.hmap (%.1f MiB), %s/stats.json\n",
+      "wrote %s/map.ply (and map.glb), %s/patches/, %s/map.hmap (%.1f MiB), %s/stats.json (and "
+      "stats.csv)\n",
       result.frames, result.patches, result.blocks, result.observed_voxels,
       result.memory_bytes / 1048576.0,
       result.frames ? 1000.0 * result.seconds.integrate_s / result.frames : 0.0,

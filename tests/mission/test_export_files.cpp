@@ -121,7 +121,8 @@ TEST(ExportFiles, ExplorationWritesGlbTumAndCsvThatOtherToolsRead) {
   expectGlbHoldsPly(dir / "map.glb", dir / "map.ply");
   EXPECT_EQ(test::readPlyFile(dir / "map.ply").rows.at("face").size(), 24u);
   for (const ExplorerRun& run : result.robots) {
-    expectGlbHoldsPly(dir / run.name / "map.glb", dir / run.name / "map.ply");
+    EXPECT_TRUE(fs::exists(dir / run.name / "map.ply"));
+    EXPECT_FALSE(fs::exists(dir / run.name / "map.glb"));  // the merged map's only
     expectTumHolds(dir / run.name / "trajectory_true.tum", run.true_trajectory);
     expectTumHolds(dir / run.name / "trajectory_estimated.tum", run.estimated_trajectory);
   }

@@ -78,7 +78,6 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writePly(robot_dir / "map.ply", run.mesh);
-    io::writeGlb(robot_dir / "map.glb", run.mesh, run.name);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
@@ -116,6 +115,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
                       {"alignment", alignment}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
+  // The merged map for glTF viewers too; each robot's map, much the same map again, is PLY only.
   io::writeGlb(dir / "map.glb", result.merged_mesh);
   std::ostringstream csv;
   csv << "time_s,grid_coverage,truth_coverage\n";

@@ -1,6 +1,6 @@
 #pragma once
 // What `hobos explore` writes: the merged map (PLY and GLB, coloured by robot as in paper
-// 000's Fig. 1b), each robot's map (PLY and GLB) and trajectories (TUM), coverage over time (CSV:
+// 000's Fig. 1b), each robot's map (PLY) and trajectories (TUM), coverage over time (CSV:
 // time, grid coverage, ground-truth coverage) and metrics.json (time to the stop coverage, distance
 // per robot, next-best-view times, messages, why the mission ended, and with HOBOSnet each robot's
 // network traffic: frames and bytes sent in all and per minute, lost frames, airtime, fleet

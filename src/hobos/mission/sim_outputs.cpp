@@ -74,7 +74,6 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writePly(robot_dir / "map.ply", run.mesh);
-    io::writeGlb(robot_dir / "map.glb", run.mesh, run.name);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_estimated.tum",
                            timedPoses(run.estimated_trajectory));
@@ -101,6 +100,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
                              : 0.0}}}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
+  // The merged map for glTF viewers too; each robot's map is PLY only.
   io::writeGlb(dir / "map.glb", result.merged_mesh);
   for (const SavedFrame& frame : result.saved) {
     const std::string stem =

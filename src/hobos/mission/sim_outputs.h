@@ -1,5 +1,5 @@
 #pragma once
-// What `hobos sim` writes: each robot's map and the merged map as PLY and GLB, the kept depth
+// What `hobos sim` writes: each robot's map as PLY and the merged map as PLY and GLB, the kept depth
 // images as PNG, trajectories (true and estimated) in TUM format, and metrics.json with
 // metrics.csv beside it.
 
