@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/gltf_writer.h"
+#include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
 #include "hobos/io/trajectory_file.h"
 #include "hobos/mission/explore_report.h"
@@ -113,6 +115,8 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
                       {"alignment", alignment}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
+  // The merged map for glTF viewers too; each robot's map, much the same map again, is PLY only.
+  io::writeGlb(dir / "map.glb", result.merged_mesh);
   std::ostringstream csv;
   csv << "time_s,grid_coverage,truth_coverage\n";
   for (const CoverageSample& s : result.coverage)
@@ -165,8 +169,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const ExploreMissionR
       {"sim_time_s", result.sim_time_s},
       {"wall_time_s", result.wall_time_s},
   };
-  io::writeFileAtomically(dir / "metrics.json",
-                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  io::writeMetricsFiles(dir / "metrics.json", metrics);
   writeReportPage(dir / "report.html", exploreReportPage(result, metrics));
 }
 

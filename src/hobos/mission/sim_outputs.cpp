@@ -4,7 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/gltf_writer.h"
 #include "hobos/io/image_file.h"
+#include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
 #include "hobos/io/trajectory_file.h"
 
@@ -98,6 +100,8 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
                              : 0.0}}}});
   }
   io::writePly(dir / "map.ply", result.merged_mesh);
+  // The merged map for glTF viewers too; each robot's map is PLY only.
+  io::writeGlb(dir / "map.glb", result.merged_mesh);
   for (const SavedFrame& frame : result.saved) {
     const std::string stem =
         result.robots[std::size_t(frame.robot)].name + "_depth_" + std::to_string(frame.frame);
@@ -123,8 +127,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
       {"metrics_wall_s", result.metrics_wall_s},
       {"real_time_factor", result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0},
   };
-  io::writeFileAtomically(dir / "metrics.json",
-                          [&](std::ostream& out) { out << metrics.dump(2) << "\n"; });
+  io::writeMetricsFiles(dir / "metrics.json", metrics);
 }
 
 }  // namespace hobos::mission
