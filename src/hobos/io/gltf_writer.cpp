@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/mesh_bytes.h"
 
 namespace hobos::io {
 namespace {
@@ -37,28 +38,9 @@ double srgbToLinear(std::uint8_t byte) {
 }
 
 void checkMesh(const TriangleMesh& mesh) {
-  const std::size_t n = mesh.vertices.size();
-  if (!mesh.normals.empty() && mesh.normals.size() != n)
-    throw std::invalid_argument("writeGlb: " + std::to_string(mesh.normals.size()) +
-                                " normals for " + std::to_string(n) + " vertices");
-  if (!mesh.colors.empty() && mesh.colors.size() != n)
-    throw std::invalid_argument("writeGlb: " + std::to_string(mesh.colors.size()) +
-                                " colours for " + std::to_string(n) + " vertices");
-  for (const auto& triangle : mesh.triangles)
-    for (const std::uint32_t v : triangle)
-      if (v >= n)
-        throw std::invalid_argument("writeGlb: vertex index " + std::to_string(v) +
-                                    " out of range (" + std::to_string(n) + " vertices)");
+  checkMeshIsWhole(mesh, "writeGlb");
   for (const Vec3f& v : mesh.vertices)
     if (!v.allFinite()) throw std::invalid_argument("writeGlb: a vertex is not finite");
-}
-
-template <typename T>
-void appendLittleEndian(std::vector<char>& buffer, T value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(bytes, bytes + sizeof(T));
-  buffer.insert(buffer.end(), bytes, bytes + sizeof(T));
 }
 
 void writeUint32(std::ostream& out, std::uint32_t value) {

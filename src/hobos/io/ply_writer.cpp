@@ -14,36 +14,17 @@
 
 #include "hobos/core/error.h"
 #include "hobos/io/atomic_file.h"
+#include "hobos/io/mesh_bytes.h"
 
 namespace hobos::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Appends the little-endian bytes of a scalar.
-template <typename T>
-void appendLittleEndian(std::vector<char>& buffer, T value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(bytes, bytes + sizeof(T));
-  buffer.insert(buffer.end(), bytes, bytes + sizeof(T));
-}
-
 void checkMesh(const TriangleMesh& mesh) {
-  const std::size_t n = mesh.vertices.size();
-  if (!mesh.normals.empty() && mesh.normals.size() != n)
-    throw std::invalid_argument("writePly: " + std::to_string(mesh.normals.size()) +
-                                " normals for " + std::to_string(n) + " vertices");
-  if (!mesh.colors.empty() && mesh.colors.size() != n)
-    throw std::invalid_argument("writePly: " + std::to_string(mesh.colors.size()) +
-                                " colours for " + std::to_string(n) + " vertices");
-  if (n > std::size_t(std::numeric_limits<std::int32_t>::max()))
+  checkMeshIsWhole(mesh, "writePly");
+  if (mesh.vertices.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
     throw std::invalid_argument("writePly: too many vertices for int indices");
-  for (const auto& triangle : mesh.triangles)
-    for (const std::uint32_t v : triangle)
-      if (v >= n)
-        throw std::invalid_argument("writePly: vertex index " + std::to_string(v) +
-                                    " out of range (" + std::to_string(n) + " vertices)");
 }
 
 std::string plyHeader(const TriangleMesh& mesh) {
