@@ -25,6 +25,7 @@
 
 #include "hobos/mission/explore_live_view.h"
 #include "hobos/mission/explore_outputs.h"
+#include "support/http_get.h"
 #include "support/small_mission.h"
 #include "support/temp_folder.h"
 #include "support/two_rooms.h"
@@ -52,17 +53,7 @@ std::string readText(const fs::path& path) {
 }
 
 std::string get(std::uint16_t port, const std::string& target) {
-  asio::io_context io;
-  tcp::socket socket(io);
-  socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
-  http::request<http::empty_body> request{http::verb::get, target, 11};
-  request.set(http::field::host, "127.0.0.1");
-  http::write(socket, request);
-  beast::flat_buffer buffer;
-  http::response_parser<http::string_body> parser;
-  parser.body_limit(64 << 20);
-  http::read(socket, buffer, parser);
-  return parser.get().body();
+  return test::httpGet(port, target).body;
 }
 
 sim::World world() {

@@ -17,6 +17,7 @@
 #include "hobos/core/error.h"
 #include "hobos/mission/report_page.h"
 #include "hobos/mission/report_server.h"
+#include "support/http_get.h"
 #include "support/temp_folder.h"
 
 namespace hobos::mission {
@@ -40,26 +41,8 @@ void writeText(const fs::path& path, const std::string& text) {
   out << text;
 }
 
-struct Reply {
-  unsigned status = 0;
-  std::string content_type, body;
-};
-
-// One GET with a plain Beast client; `target` goes out as it is (no normalization).
-Reply get(std::uint16_t port, const std::string& target) {
-  asio::io_context io;
-  tcp::socket socket(io);
-  socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
-  http::request<http::empty_body> request{http::verb::get, target, 11};
-  request.set(http::field::host, "127.0.0.1");
-  http::write(socket, request);
-  beast::flat_buffer buffer;
-  http::response_parser<http::string_body> parser;
-  parser.body_limit(64 << 20);
-  http::read(socket, buffer, parser);
-  const auto& response = parser.get();
-  return {response.result_int(), std::string(response[http::field::content_type]), response.body()};
-}
+using Reply = test::HttpReply;
+Reply get(std::uint16_t port, const std::string& target) { return test::httpGet(port, target); }
 
 ReportPage smallPage() {
   ReportPage page;
