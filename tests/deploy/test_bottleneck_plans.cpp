@@ -10,12 +10,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "hobos/deploy/connectivity.h"
 #include "hobos/deploy/deployment.h"
+#include "hobos/deploy/in_process_potts.h"
 #include "hobos/deploy/partition_metrics.h"
+#include "support/potts_fleet_checker.h"
 
 namespace hobos::deploy {
 namespace {
@@ -325,6 +328,79 @@ TEST(BottleneckPlans, RoomsThroughOneSquareCorridors) {
     EXPECT_LE(10 * runs.stalled, runs.runs);
     if (!paper_sampler) {
       EXPECT_LE(runs.worst_imbalance, kMaxEqualizedImbalance);
+    }
+  }
+}
+
+// The distributed sampler (distributed_potts.h) on the same larger plans, its messages through
+// the unreliable channel of test_distributed_potts.cpp and every delivery checked
+// (support/potts_fleet_checker.h). Its piece transfers are one offer of the square with the
+// pieces it cuts off. Measured over seeds 1-4 (144 runs): without them 15 runs end with a
+// spread above one square, worst imbalance 8.2; with them 8, worst 1.368 (9 agents in two
+// 10 x 10 rooms: 100 squares in four regions on one side, 105 in five on the other, and the
+// region at the corridor's mouth, 24 squares, may give its square there only with the square
+// behind it, to a region of 22: not smaller than 24 once done). Asserted: at most one run in
+// ten not equalized and a worst imbalance of 1.4.
+constexpr double kMaxDistributedImbalance = 1.4;
+
+TEST(BottleneckPlans, DistributedSamplerThroughOneSquareCorridors) {
+  const std::vector<BottleneckCase> cases{
+      {"two 10x10 rooms, corridor 5", roomChain(2, 10, 10, 5, 5)},
+      {"two 10x10 rooms, corridor 1 at a corner", roomChain(2, 10, 10, 1, 0)},
+      {"chain of four 8x8 rooms, corridors 3", roomChain(4, 8, 8, 3, 4)},
+      {"chain of six 6x6 rooms, corridors 1", roomChain(6, 6, 6, 1, 0)}};
+  for (const bool paper_sampler : {true, false}) {
+    Runs runs;
+    long transfers = 0;
+    for (const BottleneckCase& c : cases)
+      for (int agents = 2; agents <= 10; ++agents)
+        for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+          SCOPED_TRACE(std::string(c.name) + ", " + std::to_string(agents) + " agents, seed " +
+                       std::to_string(seed) + (paper_sampler ? ", paper's sampler" : ""));
+          DeploymentConfig deployment;
+          deployment.seed = seed;
+          DistributedPottsConfig config;
+          if (paper_sampler) config.potts.stall_sweeps_before_piece_transfers = -1;
+          const Deployment start = startDeployment(c.plan, agents, deployment);
+          test::PottsFleetChecker checker(start.region, start.grown);
+          const InProcessPottsRun run = runInProcessPotts(
+              c.plan, agents, deployment, config, test::unreliableChannel(seed), 20000,
+              [&](const std::vector<DistributedPottsNode>& nodes, const PottsMessage* m, int) {
+                checker.check(nodes, m);
+                if (::testing::Test::HasFatalFailure())
+                  throw std::runtime_error("invariant broken");
+              });
+          ASSERT_TRUE(run.agreed);
+          EXPECT_EQ(run.partition.label, checker.labels());
+          const PartitionMetrics m = measurePartition(run.start.region, run.partition);
+          EXPECT_TRUE(m.contiguous);
+          EXPECT_EQ(m.unclaimed_free_squares, 0);
+          if (paper_sampler) {
+            EXPECT_EQ(checker.pieceTransfers(), 0);
+          }
+          transfers += checker.pieceTransfers();
+          ++runs.runs;
+          runs.imbalances.push_back(m.imbalance);
+          runs.worst_imbalance = std::max(runs.worst_imbalance, m.imbalance);
+          if (m.max_area - m.min_area > config.potts.equalized_area_spread) {
+            ++runs.stalled;
+          } else {
+            runs.worst_equalized_spread =
+                std::max(runs.worst_equalized_spread, m.max_area - m.min_area);
+            runs.worst_equalized_imbalance = std::max(runs.worst_equalized_imbalance, m.imbalance);
+          }
+          std::printf("%s %2d agents seed %d: distributed, areas %d..%d imbalance %.3f, %d "
+                      "rounds, %ld piece transfers\n",
+                      c.name, agents, int(seed), m.min_area, m.max_area, m.imbalance, run.rounds,
+                      checker.pieceTransfers());
+        }
+    summarize(paper_sampler ? "larger plans, distributed, paper's sampler"
+                            : "larger plans, distributed",
+              runs);
+    std::printf("piece transfers: %ld\n", transfers);
+    if (!paper_sampler) {
+      EXPECT_LE(10 * runs.stalled, runs.runs);
+      EXPECT_LE(runs.worst_imbalance, kMaxDistributedImbalance);
     }
   }
 }

@@ -2,8 +2,9 @@
 // bytes through an in-process channel with delays, reordering, losses, duplicates and an
 // outage, on the paper's two maps for 2..50 agents. At every delivery the fleet's partition
 // (each square to the holder of its highest version) is checked against a shadow copy kept
-// by the test: every region one 4-connected piece, every flip from a region larger than the
-// optimal area, the smallest region never shrinking; in the end every node holds the same
+// by the test (support/potts_fleet_checker.h): every region one 4-connected piece, every flip
+// from a region larger than the optimal area (or a piece transfer that draws the areas
+// together), the smallest region never shrinking; in the end every node holds the same
 // partition, of the centralized model's quality (deployAgents, same seed). The codec: golden
 // bytes, round trips, and garbage refused.
 
@@ -26,6 +27,7 @@
 #include "hobos/deploy/paper_floor_plans.h"
 #include "hobos/deploy/partition_metrics.h"
 #include "hobos/deploy/potts_messages.h"
+#include "support/potts_fleet_checker.h"
 
 namespace hobos::deploy {
 namespace {
@@ -34,114 +36,8 @@ FloorPlan paperMap(const std::string& name) {
   return name == "U" ? uShapedFloorPlan() : floorPlanWithHoles();
 }
 
-// Whether region l is one 4-connected piece (a breadth-first search inside it).
-bool regionConnected(const FloorPlan& plan, const std::vector<int>& label, int l) {
-  int first = -1, area = 0;
-  for (int q = 0; q < plan.size(); ++q)
-    if (label[static_cast<std::size_t>(q)] == l) {
-      if (first < 0) first = q;
-      ++area;
-    }
-  if (first < 0) return false;
-  std::vector<char> seen(label.size(), 0);
-  std::vector<int> queue{first};
-  seen[static_cast<std::size_t>(first)] = 1;
-  for (std::size_t head = 0; head < queue.size(); ++head)
-    plan.forEachFreeNeighbour(queue[head], [&](int n) {
-      if (seen[static_cast<std::size_t>(n)] || label[static_cast<std::size_t>(n)] != l) return;
-      seen[static_cast<std::size_t>(n)] = 1;
-      queue.push_back(n);
-    });
-  return static_cast<int>(queue.size()) == area;
-}
-
-// The fleet's partition, followed delivery by delivery: a square changes region only when an
-// offer or reply about it is delivered (offers themselves change no holder's version).
-class FleetChecker {
- public:
-  FleetChecker(const FloorPlan& plan, const Partition& start) : plan_(plan) {
-    labels_ = start.label;
-    areas_ = start.areas();
-    min_area_ = *std::min_element(areas_.begin(), areas_.end());
-    optimal_area_ = static_cast<double>(plan.freeCount()) / start.regions;
-  }
-
-  void check(const std::vector<DistributedPottsNode>& nodes, const PottsMessage* delivered) {
-    if (delivered == nullptr) {
-      // After every round: the whole fleet's partition is the shadow's, without ties.
-      int ties = 0;
-      const Partition now = fleetPartition(nodes, &ties);
-      ASSERT_EQ(ties, 0);
-      ASSERT_EQ(now.label, labels_) << "round " << nodes.front().rounds();
-      return;
-    }
-    int square = -1;
-    if (const auto* o = std::get_if<SquareOffer>(delivered)) square = o->square;
-    if (const auto* r = std::get_if<OfferReply>(delivered)) square = r->square;
-    if (square < 0) return;
-    // The holder of the square's highest version, from every node.
-    std::int64_t best = -1;
-    int holder = kUnclaimed, holders_of_best = 0;
-    for (const DistributedPottsNode& n : nodes) {
-      if (n.hold(square) == SquareHold::kNotHeld) continue;
-      const auto v = static_cast<std::int64_t>(n.version(square));
-      if (v > best) {
-        best = v;
-        holder = n.self();
-        holders_of_best = 1;
-      } else if (v == best) {
-        ++holders_of_best;
-      }
-    }
-    ASSERT_EQ(holders_of_best, 1) << "square " << square << " " << describe(*delivered);
-    const auto s = static_cast<std::size_t>(square);
-    const int from = labels_[s];
-    if (holder == from) return;
-    ++flips_;
-    // Constraint 2 at the flip: the region it left was larger than the optimal area, so the
-    // smallest region never shrinks.
-    ASSERT_GT(areas_[static_cast<std::size_t>(from)], optimal_area_) << describe(*delivered);
-    // Constraint 1: the square joins a region next to it.
-    bool next_to_new_region = false;
-    plan_.forEachFreeNeighbour(square, [&](int n) {
-      next_to_new_region = next_to_new_region || labels_[static_cast<std::size_t>(n)] == holder;
-    });
-    ASSERT_TRUE(next_to_new_region) << describe(*delivered);
-    labels_[s] = holder;
-    --areas_[static_cast<std::size_t>(from)];
-    ++areas_[static_cast<std::size_t>(holder)];
-    const int min_now = *std::min_element(areas_.begin(), areas_.end());
-    ASSERT_GE(min_now, min_area_);
-    min_area_ = min_now;
-    // Contiguity of the region left (the one joined is next to the square).
-    ASSERT_TRUE(regionConnected(plan_, labels_, from)) << "flip " << flips_;
-  }
-
-  [[nodiscard]] const std::vector<int>& labels() const { return labels_; }
-  [[nodiscard]] long flips() const { return flips_; }
-
- private:
-  const FloorPlan& plan_;
-  std::vector<int> labels_;
-  std::vector<int> areas_;
-  int min_area_ = 0;
-  double optimal_area_ = 0.0;
-  long flips_ = 0;
-};
-
-// The channel of the fleet tests: 1-3 rounds of delay (so messages overtake each other), 10%
-// lost, 10% duplicated, and every message lost for 5 rounds early on.
-ExchangeChannel unreliableChannel(std::uint64_t seed) {
-  ExchangeChannel c;
-  c.min_delay_rounds = 1;
-  c.max_delay_rounds = 3;
-  c.loss = 0.1;
-  c.duplication = 0.1;
-  c.outage_first_round = 10;
-  c.outage_rounds = 5;
-  c.seed = seed;
-  return c;
-}
+using test::PottsFleetChecker;
+using test::unreliableChannel;
 
 class DistributedPottsFleet : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 
@@ -153,7 +49,7 @@ TEST_P(DistributedPottsFleet, ContiguousAtEveryStepAndAgreesAtCentralizedQuality
   const Deployment centralized = deployAgents(plan, agents, deployment);
   DistributedPottsConfig config;
   config.potts = deployment.potts;
-  FleetChecker checker(centralized.region, centralized.grown);
+  PottsFleetChecker checker(centralized.region, centralized.grown);
   const InProcessPottsRun run = runInProcessPotts(
       plan, agents, deployment, config, unreliableChannel(7), 20000,
       [&](const std::vector<DistributedPottsNode>& nodes, const PottsMessage* m, int) {
@@ -215,7 +111,7 @@ TEST(DistributedPottsFleet, DelayZeroAndHeavyLossStillAgree) {
     channel.loss = loss;
     channel.duplication = 0.3;
     const Deployment start = startDeployment(plan, 5, deployment);
-    FleetChecker checker(start.region, start.grown);
+    PottsFleetChecker checker(start.region, start.grown);
     const InProcessPottsRun run = runInProcessPotts(
         plan, 5, deployment, {}, channel, 50000,
         [&](const std::vector<DistributedPottsNode>& nodes, const PottsMessage* m, int) {
@@ -304,6 +200,34 @@ TEST(DistributedPottsNode, RefusesASquareNotBorderingItsRegionOrAlreadyHeld) {
   EXPECT_EQ(taker.area(), 2);
 }
 
+TEST(DistributedPottsNode, TakesAPieceTransferAsOneOnlyIfItEndsSmallerThanTheGiverWas) {
+  // An 8 x 1 corridor: squares 0..5 | 6 7.
+  FloorPlan plan(8, 1);
+  const Partition start{2, {0, 0, 0, 0, 0, 0, 1, 1}};
+  DistributedPottsNode taker(plan, start, 1, {}, 1);
+  // Square 5 with square 4: 2 + 2 < 6, taken, with the versions offered.
+  const auto taken = taker.receive(SquareOffer{1, 1, 0, 1, 5, 1, 6, {{4, 3}}});
+  EXPECT_TRUE(std::get<OfferReply>(taken.front().message).accepted);
+  EXPECT_EQ(taker.area(), 4);
+  EXPECT_EQ(taker.hold(4), SquareHold::kHeld);
+  EXPECT_EQ(taker.version(4), 3u);
+  EXPECT_EQ(taker.version(5), 1u);
+  EXPECT_EQ(taker.stats().squares_taken, 2);
+  // Square 3 with 2, 1 and 0 would leave the giver (4 squares) no larger: refused, nothing held.
+  EXPECT_FALSE(std::get<OfferReply>(
+                   taker.receive(SquareOffer{2, 1, 0, 1, 3, 1, 4, {{2, 1}, {1, 1}, {0, 1}}})
+                       .front()
+                       .message)
+                   .accepted);
+  EXPECT_EQ(taker.hold(2), SquareHold::kNotHeld);
+  EXPECT_EQ(taker.area(), 4);
+  // Carried squares that are not one piece with the square, or the square itself again.
+  EXPECT_THROW((void)taker.receive(SquareOffer{3, 1, 0, 1, 3, 1, 9, {{1, 1}}}), InputError);
+  EXPECT_THROW((void)taker.receive(SquareOffer{3, 1, 0, 1, 3, 1, 9, {{3, 1}}}), InputError);
+  EXPECT_THROW((void)taker.receive(SquareOffer{3, 1, 0, 1, 3, 1, 9, {{8, 1}}}), InputError);
+  EXPECT_EQ(taker.area(), 4);
+}
+
 TEST(DistributedPottsNode, MessagesThatCannotBeForItAreInputErrors) {
   Corridor c;
   DistributedPottsNode node(c.plan, c.start, 1, {}, 1);
@@ -325,9 +249,11 @@ TEST(DistributedPottsNode, MessagesThatCannotBeForItAreInputErrors) {
 
 TEST(PottsMessages, GoldenBytes) {
   EXPECT_EQ(encodePottsMessage(SquareOffer{3, 2, 1, 4, 300, 5, 9}),
-            (std::vector<std::uint8_t>{1, 1, 3, 2, 1, 4, 0xAC, 0x02, 5, 9}));
+            (std::vector<std::uint8_t>{2, 1, 3, 2, 1, 4, 0xAC, 0x02, 5, 9, 0}));
+  EXPECT_EQ(encodePottsMessage(SquareOffer{3, 2, 1, 4, 300, 5, 9, {{301, 6}, {2, 1}}}),
+            (std::vector<std::uint8_t>{2, 1, 3, 2, 1, 4, 0xAC, 0x02, 5, 9, 2, 0xAD, 0x02, 6, 2, 1}));
   EXPECT_EQ(encodePottsMessage(OfferReply{3, 1, 4, 300, true}),
-            (std::vector<std::uint8_t>{1, 2, 3, 1, 4, 0xAC, 0x02, 1}));
+            (std::vector<std::uint8_t>{2, 2, 3, 1, 4, 0xAC, 0x02, 1}));
   RegionState s;
   s.region = 2;
   s.state_version = 7;
@@ -336,7 +262,7 @@ TEST(PottsMessages, GoldenBytes) {
   s.sweeps = 40;
   s.squares = {5, 6, 7, 10, 11};  // runs (5, 3) and (10, 2)
   EXPECT_EQ(encodePottsMessage(s),
-            (std::vector<std::uint8_t>{1, 3, 2, 7, 1, 1, 40, 2, 5, 2, 2, 1}));
+            (std::vector<std::uint8_t>{2, 3, 2, 7, 1, 1, 40, 2, 5, 2, 2, 1}));
 }
 
 TEST(PottsMessages, RoundTrip) {
@@ -348,6 +274,7 @@ TEST(PottsMessages, RoundTrip) {
   for (int q = 0; q < 2700; q += (q % 7 == 0 ? 3 : 1)) s.squares.push_back(q);
   for (const PottsMessage& m :
        {PottsMessage{SquareOffer{4000000000u, 12, 0, 49, 2699, 77, 1234}},
+        PottsMessage{SquareOffer{5, 4, 3, 2, 1000, 7, 90, {{1001, 3}, {1002, 4000000000u}}}},
         PottsMessage{OfferReply{1, 3, 2, 0, false}}, PottsMessage{s}, PottsMessage{RegionState{}}})
     EXPECT_EQ(decodePottsMessage(encodePottsMessage(m), 2700), m) << describe(m);
 }
@@ -358,6 +285,7 @@ TEST(PottsMessages, GarbageIsRefused) {
   s.squares = {0, 1, 2, 40, 41};
   const std::vector<std::vector<std::uint8_t>> valid = {
       encodePottsMessage(SquareOffer{3, 2, 1, 4, 300, 5, 9}),
+      encodePottsMessage(SquareOffer{3, 2, 1, 4, 30, 5, 9, {{31, 1}, {300, 2}}}),
       encodePottsMessage(OfferReply{3, 1, 4, 300, true}), encodePottsMessage(s)};
   for (const auto& bytes : valid) {
     // Every truncation and one byte too many.
@@ -369,16 +297,18 @@ TEST(PottsMessages, GarbageIsRefused) {
     // A square beyond the plan.
     EXPECT_THROW((void)decodePottsMessage(bytes, 41), InputError);
   }
-  // Wrong format, unknown kind, unknown phase, a reply neither accepted nor refused, a
-  // varint of 6 bytes, a count of runs the bytes cannot hold, a run beyond the plan.
+  // The older format (no carried squares), an unknown kind, unknown phase, a reply neither
+  // accepted nor refused, a varint of 6 bytes, a count of carried squares the bytes cannot
+  // hold, a count of runs the bytes cannot hold, a run beyond the plan.
   for (const std::vector<std::uint8_t>& bad : std::vector<std::vector<std::uint8_t>>{
-           {2, 1, 3, 2, 1, 4, 5, 5, 9},
-           {1, 9},
-           {1, 3, 2, 7, 3, 1, 40, 0},
-           {1, 2, 3, 1, 4, 5, 2},
-           {1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 2, 1, 4, 5, 5, 9},
-           {1, 3, 2, 7, 1, 1, 40, 0xFF, 0xFF, 0x03, 1, 1},
-           {1, 3, 2, 7, 1, 1, 40, 1, 0xFF, 0xFF, 0x03, 0}})
+           {1, 1, 3, 2, 1, 4, 5, 5, 9},
+           {2, 9},
+           {2, 3, 2, 7, 3, 1, 40, 0},
+           {2, 2, 3, 1, 4, 5, 2},
+           {2, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 2, 1, 4, 5, 5, 9, 0},
+           {2, 1, 3, 2, 1, 4, 5, 5, 9, 3, 6, 1, 7, 1},
+           {2, 3, 2, 7, 1, 1, 40, 0xFF, 0xFF, 0x03, 1, 1},
+           {2, 3, 2, 7, 1, 1, 40, 1, 0xFF, 0xFF, 0x03, 0}})
     EXPECT_THROW((void)decodePottsMessage(bad, 2700), InputError);
   // Random bytes: refused or a message within the plan, never a crash.
   std::mt19937_64 rng(11);

@@ -112,8 +112,8 @@ std::uint32_t DistributedPottsNode::resolvedBelow() const {
 }
 
 SquareOffer DistributedPottsNode::offerMessage(std::uint32_t id, const Pending& p) const {
-  return SquareOffer{
-      id, resolvedBelow(), self_, p.taker, p.square, p.version, static_cast<std::uint32_t>(area_)};
+  return SquareOffer{id,     resolvedBelow(), self_, p.taker, p.square, p.version,
+                     static_cast<std::uint32_t>(area_), p.carried};
 }
 
 RegionState DistributedPottsNode::currentState() const {
@@ -220,24 +220,86 @@ void DistributedPottsNode::sweep(std::vector<OutgoingPottsMessage>& out) {
             route_distance_[static_cast<std::size_t>(self_)] &&
         route_distance_[static_cast<std::size_t>(self_)] < (1 << 30))
       continue;
-    // The handshake's invariant: C_k \ {s} one piece, and every square on offer next to it.
-    if (!cut_check_.removalKeepsConnected(plan_, s, [&](int q) { return inCommitted(q); }))
-      continue;
+    // The handshake's invariant: C_k \ {s} one piece, and every square on offer next to it;
+    // or, cutting C_k, a piece transfer.
+    std::vector<VersionedSquare> carried;
+    if (!cut_check_.removalKeepsConnected(plan_, s, [&](int q) { return inCommitted(q); })) {
+      if (!offerWithPieces(s, to, carried)) continue;
+      offer(s, to, std::move(carried), out);
+      return;  // no other offer while the group is pending
+    }
     bool pending_attached = true;
     plan_.forEachFreeNeighbour(s, [&](int n) {
       if (hold_[static_cast<std::size_t>(n)] == kOffered)
         pending_attached = pending_attached && bordersCommitted(n, s);
     });
     if (!pending_attached) continue;
-    const std::uint32_t id = next_offer_++;
-    const Pending p{s, to, version_[static_cast<std::size_t>(s)] + 1, round_};
-    pending_.emplace(id, p);
-    hold_[static_cast<std::size_t>(s)] = kOffered;
+    offer(s, to, {}, out);
+  }
+}
+
+bool DistributedPottsNode::groupPending() const {
+  return pending_.size() == 1 && !pending_.begin()->second.carried.empty();
+}
+
+// Whether a draw of `taker` at `square`, whose removal cuts C_k, may go as a piece transfer
+// (the header's "Piece transfers"), and the squares it carries.
+bool DistributedPottsNode::offerWithPieces(int square, int taker,
+                                           std::vector<VersionedSquare>& carried) {
+  if (!piece_transfers_on_ || !pending_.empty()) return false;
+  const std::vector<std::vector<int>> pieces =
+      cut_check_.piecesWithout(plan_, square, [&](int q) { return inCommitted(q); });
+  std::size_t group = 1;
+  for (std::size_t p = 1; p < pieces.size(); ++p) group += pieces[p].size();
+  const auto& known = known_[static_cast<std::size_t>(taker)];
+  if (known && known->squares.size() + group >= static_cast<std::size_t>(area_)) return false;
+  for (std::size_t p = 1; p < pieces.size(); ++p)
+    for (const int q : pieces[p])
+      carried.push_back({q, version_[static_cast<std::size_t>(q)] + 1});
+  return true;
+}
+
+void DistributedPottsNode::offer(int square, int taker, std::vector<VersionedSquare> carried,
+                                 std::vector<OutgoingPottsMessage>& out) {
+  const std::uint32_t id = next_offer_++;
+  auto put_on_offer = [&](int q) {
+    hold_[static_cast<std::size_t>(q)] = kOffered;
     --committed_;
-    view_[static_cast<std::size_t>(s)] = to;  // in view: as if taken, until refused
-    state_changed_ = true;
-    ++stats_.offers_made;
-    out.push_back({to, offerMessage(id, p)});
+    view_[static_cast<std::size_t>(q)] = taker;  // in view: as if taken, until refused
+  };
+  put_on_offer(square);
+  for (const VersionedSquare& c : carried) put_on_offer(c.square);
+  if (!carried.empty()) ++stats_.piece_offers;
+  const auto& p = pending_
+                      .emplace(id, Pending{square, taker, version_[static_cast<std::size_t>(square)] + 1,
+                                           round_, std::move(carried)})
+                      .first->second;
+  state_changed_ = true;
+  ++stats_.offers_made;
+  out.push_back({taker, offerMessage(id, p)});
+}
+
+// Piece transfers start once the smallest region in this node's view (every region's state
+// known) has not grown for stall_sweeps_before_piece_transfers high-temperature sweeps.
+void DistributedPottsNode::updatePieceTransfers() {
+  const int stall = config_.potts.stall_sweeps_before_piece_transfers;
+  if (piece_transfers_on_ || stall < 0 || phase_ != PottsNodePhase::kHighTemperature) return;
+  if (stall == 0) {
+    piece_transfers_on_ = true;
+    return;
+  }
+  int smallest = area_;
+  for (int r = 0; r < regions_; ++r) {
+    if (r == self_) continue;
+    const auto& k = known_[static_cast<std::size_t>(r)];
+    if (!k) return;
+    smallest = std::min(smallest, static_cast<int>(k->squares.size()));
+  }
+  if (smallest > smallest_seen_) {
+    smallest_seen_ = smallest;
+    smallest_grew_sweep_ = stats_.high_temperature_sweeps;
+  } else if (stats_.high_temperature_sweeps - smallest_grew_sweep_ >= stall) {
+    piece_transfers_on_ = true;
   }
 }
 
@@ -281,12 +343,13 @@ std::vector<OutgoingPottsMessage> DistributedPottsNode::step() {
     ++stats_.offers_resent;
     out.push_back({p.taker, offerMessage(id, p)});
   }
-  // 2. One sweep of the border.
+  // 2. One sweep of the border (none while a piece transfer waits for its reply).
   updatePhase();
   if (phase_ != PottsNodePhase::kDone) {
     const bool high = phase_ == PottsNodePhase::kHighTemperature;
-    sweep(out);
+    if (!groupPending()) sweep(out);
     ++(high ? stats_.high_temperature_sweeps : stats_.low_temperature_sweeps);
+    updatePieceTransfers();
     updatePhase();
   }
   // 3. This node's state, when it changed or is due again.
@@ -323,6 +386,10 @@ std::vector<OutgoingPottsMessage> DistributedPottsNode::receive(const PottsMessa
       throw InputError("Potts message: an offer from region " + std::to_string(o->giver) +
                        " to region " + std::to_string(o->taker) + " at node " +
                        std::to_string(self_));
+    for (const VersionedSquare& c : o->carried) validateSquare(c.square, "carried square");
+    if (!groupConnected(*o))
+      throw InputError("Potts message: " + describe(*o) +
+                       ": the carried squares are not one piece with the square");
     const auto giver = static_cast<std::size_t>(o->giver);
     if (o->offer < resolved_below_[giver]) {  // answered long ago: the giver knows
       ++stats_.stale_messages;
@@ -334,22 +401,33 @@ std::vector<OutgoingPottsMessage> DistributedPottsNode::receive(const PottsMessa
       out.push_back({o->giver, OfferReply{o->offer, o->giver, self_, o->square, it->second}});
     } else {
       // Take the square if this node holds no version of it and it borders C_j (and, with
-      // taker_at_most_optimal, R_j is no larger than the optimal area).
-      const auto s = static_cast<std::size_t>(o->square);
+      // taker_at_most_optimal, R_j is no larger than the optimal area). A piece transfer: if
+      // this node holds none of its squares and ends smaller than the giver was.
       const double taker_limit = optimal_area_ + (phase_ == PottsNodePhase::kHighTemperature
                                                       ? 0.0
                                                       : config_.potts.low_temperature_area_slack);
-      const bool accept = hold_[s] == kNotHeld && bordersCommitted(o->square, -1) &&
-                          (!config_.taker_at_most_optimal || area_ <= taker_limit ||
-                           static_cast<std::int64_t>(area_) + 2 <= o->giver_area);
+      const auto group = static_cast<std::int64_t>(1 + o->carried.size());
+      bool accept = hold_[static_cast<std::size_t>(o->square)] == kNotHeld &&
+                    bordersCommitted(o->square, -1) &&
+                    (o->carried.empty()
+                         ? !config_.taker_at_most_optimal || area_ <= taker_limit ||
+                               static_cast<std::int64_t>(area_) + 2 <= o->giver_area
+                         : static_cast<std::int64_t>(area_) + group < o->giver_area);
+      for (const VersionedSquare& c : o->carried)
+        accept = accept && hold_[static_cast<std::size_t>(c.square)] == kNotHeld;
       if (accept) {
-        hold_[s] = kHeld;
-        version_[s] = o->version;
-        ++committed_;
-        addToRegion(o->square, +1);
-        view_[s] = self_;
+        auto take = [&](int q, std::uint32_t version) {
+          const auto qs = static_cast<std::size_t>(q);
+          hold_[qs] = kHeld;
+          version_[qs] = version;
+          ++committed_;
+          addToRegion(q, +1);
+          view_[qs] = self_;
+        };
+        take(o->square, o->version);
+        for (const VersionedSquare& c : o->carried) take(c.square, c.version);
         state_changed_ = true;
-        ++stats_.squares_taken;
+        stats_.squares_taken += group;
       } else {
         ++stats_.offers_declined;
       }
@@ -380,17 +458,24 @@ std::vector<OutgoingPottsMessage> DistributedPottsNode::receive(const PottsMessa
                        std::to_string(r->taker) + ", the offer was square " +
                        std::to_string(it->second.square) + " to region " +
                        std::to_string(it->second.taker));
-    const auto s = static_cast<std::size_t>(r->square);
-    if (r->accepted) {
-      hold_[s] = kNotHeld;
-      addToRegion(r->square, -1);
-      view_[s] = r->taker;
-      ++stats_.offers_accepted;
-    } else {
-      hold_[s] = kHeld;
-      ++committed_;
-      view_[s] = self_;
-      ++stats_.offers_refused;
+    auto settle = [&](int q) {
+      const auto qs = static_cast<std::size_t>(q);
+      if (r->accepted) {
+        hold_[qs] = kNotHeld;
+        addToRegion(q, -1);
+        view_[qs] = r->taker;
+      } else {
+        hold_[qs] = kHeld;
+        ++committed_;
+        view_[qs] = self_;
+      }
+    };
+    settle(r->square);
+    for (const VersionedSquare& c : it->second.carried) settle(c.square);
+    ++(r->accepted ? stats_.offers_accepted : stats_.offers_refused);
+    if (r->accepted && !it->second.carried.empty()) {
+      ++stats_.piece_transfers;
+      stats_.squares_carried += static_cast<std::int64_t>(it->second.carried.size());
     }
     pending_.erase(it);
     state_changed_ = true;
@@ -403,23 +488,55 @@ std::vector<OutgoingPottsMessage> DistributedPottsNode::receive(const PottsMessa
       return out;
     }
     auto& known = known_[static_cast<std::size_t>(st.region)];
-    if (known && known->state_version >= st.state_version) {
+    if (known && known->state_version > st.state_version) {
       ++stats_.stale_messages;
       return out;
     }
-    // The view: the region's squares as it states them (this node's own squares aside).
-    if (known)
-      for (const int q : known->squares) {
-        const auto qs = static_cast<std::size_t>(q);
-        if (view_[qs] == st.region && hold_[qs] == kNotHeld) view_[qs] = kUnclaimed;
-      }
+    // The view: the region's squares as it states them (this node's own squares aside). A
+    // copy of the latest state is applied again: since it came, a reply may have put one of
+    // its squares in the view of the region this node gave it to, which had passed it on.
+    const bool again = known && known->state_version == st.state_version;
+    if (again) ++stats_.stale_messages;
+    auto forget = [&](int q) {
+      const auto qs = static_cast<std::size_t>(q);
+      if (view_[qs] == st.region && hold_[qs] == kNotHeld) view_[qs] = kUnclaimed;
+    };
+    if (known) {
+      for (const int q : known->squares) forget(q);
+    } else {  // the start's labels
+      for (int q = 0; q < plan_.size(); ++q) forget(q);
+    }
     for (const int q : st.squares)
       if (hold_[static_cast<std::size_t>(q)] == kNotHeld)
         view_[static_cast<std::size_t>(q)] = st.region;
-    known = st;
+    if (!again) known = st;
   }
   updateAgreement();
   return out;
+}
+
+// Whether an offer's square and carried squares, all distinct, are one 4-connected piece.
+bool DistributedPottsNode::groupConnected(const SquareOffer& offer) const {
+  if (offer.carried.empty()) return true;
+  std::vector<int> group{offer.square};
+  for (const VersionedSquare& c : offer.carried) group.push_back(c.square);
+  std::sort(group.begin(), group.end());
+  if (std::adjacent_find(group.begin(), group.end()) != group.end()) return false;
+  std::vector<char> seen(group.size(), 0);
+  // Marks q reached; false if q is not in the group or was reached before.
+  auto reach = [&](int q) {
+    const auto it = std::lower_bound(group.begin(), group.end(), q);
+    if (it == group.end() || *it != q) return false;
+    char& m = seen[static_cast<std::size_t>(it - group.begin())];
+    return m == 0 && (m = 1) == 1;
+  };
+  std::vector<int> reached{offer.square};
+  reach(offer.square);
+  for (std::size_t head = 0; head < reached.size(); ++head)
+    plan_.forEachFreeNeighbour(reached[head], [&](int n) {
+      if (reach(n)) reached.push_back(n);
+    });
+  return reached.size() == group.size();
 }
 
 void DistributedPottsNode::updateAgreement() {

@@ -58,6 +58,19 @@
 //     region cover every square exactly once, they are the final partition: every node ends
 //     with the same one.
 //
+// Piece transfers (PottsConfig::stall_sweeps_before_piece_transfers; not in the paper, the way
+// out of the dead end the centralized sampler documents). Once a node's view has gone that many
+// of its high-temperature sweeps with every region's state known and without the smallest
+// region growing, a draw at a square s whose removal would cut C_k may, when no offer of k is
+// pending, become one offer of s with every piece of C_k \ {s} but the largest (the carried
+// squares), provided the taker's latest known area plus the group is smaller than |R_k|. C_k
+// becomes the largest piece; the group is connected (through s) and borders it (every piece
+// holds a 4-neighbour of s). While the group is on offer k makes no other offer. The taker
+// accepts it as one if it holds none of its squares, s borders C_j and |R_j| + |group| <
+// the giver's |R_k| in the offer; so the pair's areas draw together and, as k only grows until
+// the reply, k ends larger than j was: the smallest region never shrinks. (Constraint 2 holds
+// for s only, as in the centralized sampler.)
+//
 // A node's view (the label of every square) starts as the grown partition and follows its own
 // offers and replies and the other nodes' states; it only steers Eq. (8), the routing and the
 // skipping of too large takers: the checks above use only the node's own sets.
@@ -126,6 +139,9 @@ struct DistributedPottsStats {
   std::int64_t offers_declined = 0;  // offers of others this node refused
   std::int64_t states_sent = 0;
   std::int64_t stale_messages = 0;  // old copies ignored (replies, offers, states)
+  std::int64_t piece_offers = 0;     // offers that carried cut-off pieces (among offers_made)
+  std::int64_t piece_transfers = 0;  // such offers of this node that were taken
+  std::int64_t squares_carried = 0;  // the squares those pieces held
 };
 
 // How a node holds a square.
@@ -174,12 +190,19 @@ class DistributedPottsNode {
     int taker = 0;
     std::uint32_t version = 0;
     int sent_round = 0;
+    std::vector<VersionedSquare> carried;  // a piece transfer's cut-off pieces
   };
   struct Region {
     double sum_x = 0.0, sum_y = 0.0, sum_xx_yy = 0.0;
   };
 
   void sweep(std::vector<OutgoingPottsMessage>& out);
+  [[nodiscard]] bool groupPending() const;
+  [[nodiscard]] bool offerWithPieces(int square, int taker, std::vector<VersionedSquare>& carried);
+  void updatePieceTransfers();
+  void offer(int square, int taker, std::vector<VersionedSquare> carried,
+             std::vector<OutgoingPottsMessage>& out);
+  [[nodiscard]] bool groupConnected(const SquareOffer& offer) const;
   void updateRouteDistances();
   [[nodiscard]] bool inCommitted(int square) const;
   [[nodiscard]] bool bordersCommitted(int square, int except) const;
@@ -222,6 +245,10 @@ class DistributedPottsNode {
   int state_sent_round_ = 0;
   std::optional<Partition> agreed_;
   DistributedPottsStats stats_;
+  // Piece transfers: when the smallest region in view last grew, and whether they are on.
+  int smallest_seen_ = 0;
+  int smallest_grew_sweep_ = 0;
+  bool piece_transfers_on_ = false;
 
   RegionCutCheck cut_check_;
 };

@@ -59,8 +59,7 @@ struct PottsConfig {
   // left was. The two areas draw together (the region left ends larger than the region joined
   // was, so the smallest region never shrinks), but the region left may end below the optimal
   // area: constraint 2 holds for the square drawn only. Negative: never (the paper's sampler);
-  // 0: from the first sweep. The distributed sampler (distributed_potts.h) does not make these
-  // moves.
+  // 0: from the first sweep. The distributed sampler makes them as one offer (distributed_potts.h).
   int stall_sweeps_before_piece_transfers = 100;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;

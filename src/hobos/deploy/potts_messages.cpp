@@ -87,6 +87,11 @@ std::vector<std::uint8_t> encodePottsMessage(const PottsMessage& message) {
     w.index(o->square);
     w.varint(o->version);
     w.varint(o->giver_area);
+    w.varint(static_cast<std::uint32_t>(o->carried.size()));
+    for (const VersionedSquare& c : o->carried) {
+      w.index(c.square);
+      w.varint(c.version);
+    }
   } else if (const auto* r = std::get_if<OfferReply>(&message)) {
     w.byte(static_cast<std::uint8_t>(Kind::kReply));
     w.varint(r->offer);
@@ -145,6 +150,15 @@ PottsMessage decodePottsMessage(std::span<const std::uint8_t> bytes, std::int32_
       o.square = square("square");
       o.version = r.varint("version");
       o.giver_area = r.varint("giver_area");
+      const std::uint32_t carried = r.varint("carried");
+      // Each carried square takes at least two bytes, and none is beyond the plan.
+      if (carried > r.remaining() / 2 || carried >= static_cast<std::uint32_t>(plan_squares))
+        r.fail("carried", "more squares than the bytes or the plan can hold");
+      o.carried.resize(carried);
+      for (VersionedSquare& c : o.carried) {
+        c.square = square("carried square");
+        c.version = r.varint("carried version");
+      }
       r.end();
       return o;
     }
@@ -194,7 +208,9 @@ std::string describe(const PottsMessage& message) {
   if (const auto* o = std::get_if<SquareOffer>(&message))
     return "offer " + std::to_string(o->offer) + " of region " + std::to_string(o->giver) +
            " to region " + std::to_string(o->taker) + ": square " + std::to_string(o->square) +
-           " (version " + std::to_string(o->version) + ")";
+           " (version " + std::to_string(o->version) + ")" +
+           (o->carried.empty() ? ""
+                               : " carrying " + std::to_string(o->carried.size()) + " squares");
   if (const auto* r = std::get_if<OfferReply>(&message))
     return std::string(r->accepted ? "acceptance" : "refusal") + " of offer " +
            std::to_string(r->offer) + " of region " + std::to_string(r->giver) + " by region " +

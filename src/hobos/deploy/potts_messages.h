@@ -5,7 +5,8 @@
 // Encoding (all integers unsigned LEB128 varints, at most 5 bytes for 32 bits):
 //   byte 0   kPottsMessageFormat
 //   byte 1   kind: 1 SquareOffer, 2 OfferReply, 3 RegionState
-//   SquareOffer  offer, resolved_below, giver, taker, square, version, giver_area
+//   SquareOffer  offer, resolved_below, giver, taker, square, version, giver_area, carried
+//                count, then per carried square: square, version
 //   OfferReply   offer, giver, taker, square, accepted (0 or 1)
 //   RegionState  region, state_version, phase (0 high, 1 low, 2 done), pending_offers,
 //                sweeps, runs, then per run of consecutive squares (in increasing order):
@@ -21,7 +22,15 @@
 
 namespace hobos::deploy {
 
-inline constexpr std::uint8_t kPottsMessageFormat = 1;
+// 2: offers carry the pieces a piece transfer cuts off (format 1 had no carried squares).
+inline constexpr std::uint8_t kPottsMessageFormat = 2;
+
+// A square and the version it will have once taken.
+struct VersionedSquare {
+  std::int32_t square = 0;
+  std::uint32_t version = 0;
+  friend bool operator==(const VersionedSquare&, const VersionedSquare&) = default;
+};
 
 // A square of the giver's region handed to a neighbouring region (the taker), to be accepted
 // or refused. The giver keeps the square, as offered, until the reply.
@@ -34,6 +43,10 @@ struct SquareOffer {
   std::int32_t square = 0;       // row-major index in the floor plan
   std::uint32_t version = 0;     // how many times the square has changed region, once taken
   std::uint32_t giver_area = 0;  // the giver's region, squares on offer included, when sent
+  // A piece transfer (PottsConfig::stall_sweeps_before_piece_transfers): the squares the
+  // offer cuts off the giver's region, taken or refused with `square` as one. Empty for the
+  // offer of one square.
+  std::vector<VersionedSquare> carried = {};
   friend bool operator==(const SquareOffer&, const SquareOffer&) = default;
 };
 
