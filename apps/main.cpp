@@ -678,10 +678,11 @@ int runScavenge(const ScavengeOptions& o) {
   for (const mission::ScavengerRun& run : result.robots) {
     if (run.localized_images > 0)
       std::printf(
-          "%s: first run %.0f s, %zu views in %zu locations; HMM right in %.0f%% of %zu "
-          "images, same place in %.0f%% (naive %.0f%%, %.0f%%); %.2f m RMS off (odometry alone "
-          "%.2f m)\n",
-          run.name.c_str(), run.first_run_s, run.map_views, run.map_locations,
+          "%s: first run %.0f s, %.1f m, %zu bumps, %zu views in %zu locations; HMM right in "
+          "%.0f%% of %zu images, same place in %.0f%% (naive %.0f%%, %.0f%%); %.2f m RMS off "
+          "(odometry alone %.2f m)\n",
+          run.name.c_str(), run.first_run_s, run.first_run_distance_m, run.first_run_bumps,
+          run.map_views, run.map_locations,
           100.0 * double(run.hmm_right) / double(run.localized_images), run.localized_images,
           100.0 * double(run.hmm_same_place) / double(run.localized_images),
           100.0 * double(run.naive_right) / double(run.localized_images),

@@ -55,6 +55,11 @@ FirstRun driveFirstRun(const sim::RayCaster& building, const plan::GridMap& nav,
     const sim::StepResult step =
         body.step(clock.step_s(), navigator.step(clock.now_s(), body.pose(), readings), building);
     run.distance_m += step.distance_m;
+    if (step.collided) {  // the bumper, as in the hunt: back off and go round
+      ++run.bumps;
+      navigator.onBump(clock.now_s(), body.pose(),
+                       body.T_world_base().inverse() * step.contact_point_world);
+    }
     clock.advance();
   }
   run.tour_done = navigator.done();

@@ -42,6 +42,7 @@ struct FirstRun {
   double time_s = 0.0;  // simulated
   double distance_m = 0.0;
   std::size_t images = 0, blank_images = 0;  // blank: no keys (a wall too close), not kept
+  std::size_t bumps = 0;                      // contacts the infrared missed
   bool tour_done = false;
 };
 

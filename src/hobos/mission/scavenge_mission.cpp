@@ -406,6 +406,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
                                     config.seed * 7717 + i);
       run.first_run_s = first_runs[i].time_s;
       run.first_run_distance_m = first_runs[i].distance_m;
+      run.first_run_bumps = first_runs[i].bumps;
       run.map_views = std::size_t(first_runs[i].map->viewCount());
       run.map_locations = std::size_t(first_runs[i].map->locationCount());
       const std::lock_guard lock(progress_mutex);

@@ -120,6 +120,7 @@ struct ScavengerRun {
   // whose HMM location (and naive best-view location) is the right one: the location of the
   // map view nearest the true camera pose (|dp| + 0.5 m per radian between optical axes).
   double first_run_s = 0.0, first_run_distance_m = 0.0;
+  std::size_t first_run_bumps = 0;
   std::size_t map_views = 0, map_locations = 0;
   std::size_t localized_images = 0, hmm_right = 0, naive_right = 0, fixes = 0, fixes_refused = 0;
   // ... and those whose location shows the same place: its nearest view within 0.5 of the

@@ -126,6 +126,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
           by_vision
               ? nlohmann::json{{"first_run_s", run.first_run_s},
                                {"first_run_distance_m", run.first_run_distance_m},
+                               {"first_run_bumps", run.first_run_bumps},
                                {"map_views", run.map_views},
                                {"map_locations", run.map_locations},
                                {"images_localized", run.localized_images},
