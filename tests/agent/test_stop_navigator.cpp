@@ -110,6 +110,18 @@ TEST(StopNavigator, BacksOffFromWhatItBumpsAndGoesRound) {
   EXPECT_GE(run.replans, 1U);
 }
 
+TEST(StopNavigator, MovesAwayFromABumpBehindIt) {
+  StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
+  const sim::Pose2d pose{3.0, 2.0, 0.0};
+  // Touched in front: it reverses; touched behind (say while reversing): it drives forward.
+  navigator.onBump(10.0, pose, Vec3d(0.2, 0.0, 0.05));
+  EXPECT_LT(navigator.step(10.05, pose, {}).v_mps, 0.0);
+  navigator.onBump(10.1, pose, Vec3d(-0.2, 0.05, 0.05));
+  const sim::Velocity away = navigator.step(10.15, pose, {});
+  EXPECT_GT(away.v_mps, 0.0);
+  EXPECT_EQ(away.w_rps, 0.0);
+}
+
 TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {
   StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
   const auto pair = sim::hobosInfraredPair();

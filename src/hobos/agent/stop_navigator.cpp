@@ -156,6 +156,8 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
 void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& contact_robot) {
   ++bumps_;
   backing_until_s_ = time_s + config_.bump_back_off_m / config_.bump_back_off_mps;
+  // Away from the contact: reversing into what is behind bumped at every step for ever.
+  backing_mps_ = contact_robot.x() >= 0.0 ? -config_.bump_back_off_mps : config_.bump_back_off_mps;
   // The bumper knows where on its rim it was touched, not the obstacle's extent: the marks
   // cover the rim's tangent there, as wide as the robot.
   const Transform T_world_robot = sim::toTransform(pose, 0.0);
@@ -195,7 +197,7 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
                                   const std::vector<RangeReading>& readings) {
   if (state_ == NavigationState::kDone) return {};
   markReadings(time_s, pose, readings);
-  if (time_s < backing_until_s_) return {-config_.bump_back_off_mps, 0.0};
+  if (time_s < backing_until_s_) return {backing_mps_, 0.0};
   if (state_ == NavigationState::kLooking) {
     turned_rad_ += std::abs(sim::wrapAngle(pose.yaw_rad - last_yaw_rad_));
     last_yaw_rad_ = pose.yaw_rad;

@@ -34,7 +34,9 @@ struct StopNavigatorConfig {
   double ir_escape_mps = 0.15;     // ... at this speed before following the path again
   double block_memory_s = 8.0;     // a sensed mark is forgotten after this long
   double bump_memory_s = 60.0;     // ... and a bump's: what the sensors miss is seldom a person
-  double bump_back_off_m = 0.15;   // after a bump the robot reverses this far ...
+  // After a bump the robot moves this far away from the contact (back from one in front,
+  // forward from one behind) ...
+  double bump_back_off_m = 0.15;
   double bump_back_off_mps = 0.1;  // ... at this speed
   int max_plan_failures = 3;
   double retry_after_s = 2.0;  // a failed plan is tried again after this long (people move)
@@ -101,6 +103,7 @@ class StopNavigator {
   double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
   double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
   double backing_until_s_ = -1e300;
+  double backing_mps_ = 0.0;  // signed: away from the last contact
   int halt_turn_sign_ = 0;  // the way it turns from what the infrared sees (0: nothing close)
   double escaping_until_s_ = -1e300;
   std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten
