@@ -138,7 +138,8 @@ void addMapCommand(CLI::App& app, MapOptions& o) {
   CLI::App* map = app.add_subcommand(
       "map",
       "Integrate an RGB-D sequence into a manifold TSDF map (patches), and write meshes, the "
-      "map file and stats.json. Without --dataset, a built-in demo room is rendered first.");
+      "map file, stats.json and report.html. Without --dataset, a built-in demo room is "
+      "rendered first.");
   map->add_option("--dataset", o.dataset,
                   "Folder in the 7-Scenes/3DMatch layout (camera-intrinsics.txt, "
                   "frame-NNNNNN.depth.png, frame-NNNNNN.pose.txt) or the TUM RGB-D layout "
@@ -240,12 +241,13 @@ int runMap(const MapOptions& o) {
       "frames %zu, patches %zu, blocks %zu, observed voxels %zu, TSDF memory %.1f MiB\n"
       "integration %.1f ms/frame (%.2f s), mesh %zu triangles (%.2f s)\n"
       "wrote %s/map.ply (and map.glb), %s/patches/, %s/map.hmap (%.1f MiB), %s/stats.json (and "
-      "stats.csv)\n",
+      "stats.csv)\nreport: %s/report.html (open it in a browser)\n",
       result.frames, result.patches, result.blocks, result.observed_voxels,
       result.memory_bytes / 1048576.0,
       result.frames ? 1000.0 * result.seconds.integrate_s / result.frames : 0.0,
       result.seconds.integrate_s, result.mesh_triangles, result.seconds.mesh_s, o.out.c_str(),
-      o.out.c_str(), o.out.c_str(), result.map_file_bytes / 1048576.0, o.out.c_str());
+      o.out.c_str(), o.out.c_str(), result.map_file_bytes / 1048576.0, o.out.c_str(),
+      o.out.c_str());
   return 0;
 }
 
@@ -280,7 +282,8 @@ void addSimCommand(CLI::App& app, SimOptions& o) {
   CLI::App* sim = app.add_subcommand(
       "sim",
       "Run robots along a scripted route in a simulated world; each maps its stereo-like "
-      "depth with its drifting odometry. Writes maps, images, trajectories and metrics.json.");
+      "depth with its drifting odometry. Writes maps, images, trajectories, metrics.json and "
+      "report.html.");
   sim->add_option("--world", o.world,
                   "A world generator (carpark, storage, office, maze, hobos_u, hobos_holes) or a "
                   "world file (.yaml)")
@@ -358,10 +361,10 @@ int runSim(const SimOptions& o) {
   }
   std::printf(
       "simulated %.1f s in %.1f s wall time (%.1fx real time), metrics %.1f s; wrote "
-      "%s/metrics.json\n",
+      "%s/metrics.json\nreport: %s/report.html (open it in a browser)\n",
       result.sim_time_s, result.wall_time_s,
       result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0, result.metrics_wall_s,
-      o.out.c_str());
+      o.out.c_str(), o.out.c_str());
   return 0;
 }
 

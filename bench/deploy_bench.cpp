@@ -11,7 +11,7 @@
 // (deploy/distributed_potts.h, all nodes in one process, messages through an in-process
 // channel with --delay-max rounds of delay and --loss), with the rounds (sweeps for the
 // centralized model), the messages and their bytes; --paper-only adds the distributed model
-// under the paper's constraints alone (no taker rule, no routing).
+// under the paper's constraints alone (no taker rule, no routing, no piece transfers).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
     DistributedPottsConfig paper = extended;
     paper.taker_at_most_optimal = false;
     paper.route_to_smaller = false;
+    paper.potts.stall_sweeps_before_piece_transfers = -1;
     for (const auto& [name, plan] :
          {std::pair<const char*, FloorPlan>{"U", uShapedFloorPlan()},
           std::pair<const char*, FloorPlan>{"holes", floorPlanWithHoles()}}) {

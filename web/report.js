@@ -140,10 +140,11 @@ function linePlot(plot) {
   }
   svg.append(svgElement('rect', { class: 'axis', x: area.left, y: area.top, width: area.width,
                                   height: area.height, fill: 'none' }));
-  text('simulated time (s)', { x: area.left + area.width / 2, y: height - 4,
+  text(plot.x_label ?? 'simulated time (s)', { x: area.left + area.width / 2, y: height - 4,
                                'text-anchor': 'middle' });
   text(plot.y_label, { x: 12, y: area.top + area.height / 2, 'text-anchor': 'middle',
                        transform: `rotate(-90 12 ${area.top + area.height / 2})` });
+  const at = (x) => (plot.x_label === 'frame' ? `frame ${formatValue(x)}` : `${formatValue(x)} s`);
   const legend = element('ul', { class: 'legend' });
   for (const s of plot.series) {
     const points = s.time_s.map((t, k) => `${px(t).toFixed(2)},${py(s.values[k]).toFixed(2)}`);
@@ -155,7 +156,7 @@ function linePlot(plot) {
     const lastTime = s.time_s.length ? s.time_s[s.time_s.length - 1] : null;
     legend.append(element('li', {}, [
       swatch(robotColor(s.robot), s.dashed),
-      `${s.name}: ${formatValue(last)} at ${formatValue(lastTime)} s`,
+      `${s.name}: ${formatValue(last)} at ${at(lastTime)}`,
     ]));
   }
   return element('figure', {}, [element('figcaption', {}, plot.title), svg, legend]);
@@ -195,7 +196,7 @@ function buildMetrics() {
     element('tr', {}, [element('th', {}, key), element('td', { 'data-key': key }, formatValue(value))]));
   const section = element('section', { id: 'metrics' }, [
     element('h2', {}, 'Metrics'),
-    element('p', { class: 'note' }, 'As the mission wrote them to metrics.json.'),
+    element('p', { class: 'note' }, 'As the mission wrote them to metrics.json (hobos map: stats.json).'),
     element('table', { id: 'fleet-metrics' }, fleetRows),
   ]);
   const robots = Array.isArray(metrics.robots) ? metrics.robots : [];
@@ -323,7 +324,8 @@ function buildView({ THREE, OrbitControls }) {
     // colour, which its own patches are drawn in: true solid, estimated (odometry) dashed,
     // corrected (by alignment) or localized (by vision) in a light shade.
     const kinds = { true: 'true trajectories', estimated: 'estimated (odometry)',
-                    corrected: 'corrected (alignment)', localized: 'localized (vision)' };
+                    corrected: 'corrected (alignment)', localized: 'localized (vision)',
+                    recorded: "recorded poses (the dataset's)" };
     const byKind = {};
     let points = 0, sourcePoints = 0;
     for (const t of data.trajectories) {

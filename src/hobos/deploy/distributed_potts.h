@@ -42,7 +42,8 @@
 //     acceptance removes a square of P_k; a square taken borders C_k. So R_k minus any subset
 //     of P_k (whichever offers are accepted, in whatever order) is 4-connected. The fleet's
 //     partition gives a square to the holder of its highest version: region k is then C_k
-//     plus the squares of P_k not yet taken, one piece at every moment.
+//     plus the squares of P_k not yet taken, one piece at every moment. (A piece transfer,
+//     below, is the only offer pending while it is: its group is one piece bordering C_k.)
 //   - Constraint 2 at every flip. A flip of the fleet's partition is an acceptance. k offers
 //     only while |C_k| > optimal (less the slack), so afterwards |C_k| >= floor(optimal); when
 //     an offered square is taken, its region had it and C_k, at least floor(optimal) + 1 >

@@ -1,6 +1,7 @@
 #include "hobos/mission/explore_report.h"
 
 #include "hobos/manifold/manifold_map.h"
+#include "hobos/mission/trajectory_plots.h"
 
 namespace hobos::mission {
 
@@ -29,6 +30,8 @@ ReportPage exploreReportPage(const ExploreMissionResult& result, const nlohmann:
   ReportPlot traffic{"traffic", "HOBOSnet traffic", "MB sent (received dashed)", {}};
   ReportPlot bandwidth{
       "bandwidth", "HOBOSnet bandwidth, 10 s means", "kB/s sent (received dashed)", {}};
+  ReportPlot corrections{"alignment-corrections", "Alignment corrections",
+                         "m the alignment moved each pose", {}};
   ReportSeries fleet_grid{"fleet-grid", "fleet, grid (the paper's)", std::nullopt, false, {}, {}};
   ReportSeries fleet_truth{"fleet-truth", "fleet, ground truth", std::nullopt, true, {}, {}};
   for (const CoverageSample& s : result.coverage) {
@@ -44,9 +47,15 @@ ReportPage exploreReportPage(const ExploreMissionResult& result, const nlohmann:
     page.trajectories.push_back({i, TrajectoryKind::kTrue, positionsOf(run.true_trajectory)});
     page.trajectories.push_back(
         {i, TrajectoryKind::kEstimated, positionsOf(run.estimated_trajectory)});
-    if (!run.corrected_trajectory.empty())
+    if (!run.corrected_trajectory.empty()) {
       page.trajectories.push_back(
           {i, TrajectoryKind::kCorrected, positionsOf(run.corrected_trajectory)});
+      ReportSeries moved = distanceOverTime(run.estimated_trajectory, run.corrected_trajectory);
+      moved.key = "robot-" + std::to_string(i);
+      moved.name = run.name;
+      moved.robot = i;
+      corrections.series.push_back(std::move(moved));
+    }
     for (const PlannedView& v : run.planned_views)
       page.intentions.push_back({i, v.position_world, v.yaw_rad, v.time_s,
                                  run.name + " at " + std::to_string(int(v.time_s)) + " s"});
@@ -87,6 +96,7 @@ ReportPage exploreReportPage(const ExploreMissionResult& result, const nlohmann:
     page.plots.push_back(std::move(traffic));
     page.plots.push_back(std::move(bandwidth));
   }
+  if (!corrections.series.empty()) page.plots.push_back(std::move(corrections));
   return page;
 }
 

@@ -2,7 +2,8 @@
 // The report page (report_page.h) of an exploration mission: the merged map coloured by
 // robot; each robot's true, estimated (odometry) and corrected trajectories; its planned
 // views as intentions; coverage over time for the fleet (grid and ground truth) and per robot
-// (its own grid); with HOBOSnet, each robot's traffic and bandwidth over time; metrics.json.
+// (its own grid); with HOBOSnet, each robot's traffic and bandwidth over time; with alignment,
+// how far it moved each robot's poses (trajectory_plots.h); metrics.json.
 
 #include <nlohmann/json.hpp>
 

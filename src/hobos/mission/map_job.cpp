@@ -7,6 +7,7 @@
 #include "hobos/io/map_file.h"
 #include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
+#include "hobos/mission/map_report.h"
 
 namespace hobos::mission {
 namespace {
@@ -39,7 +40,10 @@ MapJobResult integrateSequence(const io::RgbdSequence& sequence, const MapJobCon
     start = Clock::now();
     const manifold::FrameResult r = map.privateMap().integrate(
         manifold::DepthFrame{frame.depth, K, frame.T_world_camera, frame.timestamp_s});
-    result.seconds.integrate_s += secondsSince(start);
+    const double integrate_s = secondsSince(start);
+    result.seconds.integrate_s += integrate_s;
+    result.samples.push_back(
+        {n * step, frame.T_world_camera.translation(), 1000.0 * integrate_s, r.patch.patch});
     if (r.terminated) terminated(*r.terminated, 0.0);
     ++result.frames;
     if (progress) progress(n + 1, total);
@@ -110,6 +114,7 @@ void writeMapOutputs(const std::filesystem::path& dir, const manifold::ManifoldM
         {"filter_min_weight", m.filter_min_weight}}},
   };
   io::writeMetricsFiles(dir / "stats.json", stats);
+  writeReportPage(dir / "report.html", mapReportPage(map, merged, result, stats));
 }
 
 }  // namespace hobos::mission

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "hobos/io/rgbd_dataset.h"
 #include "hobos/manifold/manifold_map.h"
@@ -24,6 +25,14 @@ struct StageTimes {
   double read_s = 0.0, integrate_s = 0.0, filter_s = 0.0, mesh_s = 0.0, write_s = 0.0;
 };
 
+// One integrated frame, for the report's plots.
+struct MapFrameSample {
+  std::size_t frame = 0;  // index in the sequence
+  Vec3d camera_world = Vec3d::Zero();
+  double integrate_ms = 0.0;
+  std::size_t patch = 0;  // of the patch it went into
+};
+
 struct MapJobResult {
   std::size_t frames = 0;
   std::size_t patches = 0;
@@ -34,6 +43,7 @@ struct MapJobResult {
   std::size_t mesh_triangles = 0;
   std::size_t map_file_bytes = 0;
   StageTimes seconds;
+  std::vector<MapFrameSample> samples;
 };
 
 // Called after each frame with (frames done, frames in all).
@@ -44,8 +54,8 @@ MapJobResult integrateSequence(const io::RgbdSequence& sequence, const MapJobCon
                                manifold::ManifoldMap& map, const Progress& progress = {});
 
 // Writes into `dir`: map.ply and map.glb (all patches, coloured by robot),
-// patches/patch_R_P.ply, map.hmap (the manifold map file), stats.json and stats.csv. Fills the
-// mesh and write figures.
+// patches/patch_R_P.ply, map.hmap (the manifold map file), stats.json and stats.csv, and
+// report.html (map_report.h). Fills the mesh and write figures.
 void writeMapOutputs(const std::filesystem::path& dir, const manifold::ManifoldMap& map,
                      const MapJobConfig& config, MapJobResult& result);
 

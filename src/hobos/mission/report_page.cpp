@@ -30,6 +30,8 @@ const char* kindName(TrajectoryKind kind) {
       return "corrected";
     case TrajectoryKind::kLocalized:
       return "localized";
+    case TrajectoryKind::kRecorded:
+      return "recorded";
   }
   return "true";
 }
@@ -121,6 +123,7 @@ nlohmann::json plotsJson(const std::vector<ReportPlot>& plots) {
     }
     out.push_back({{"key", plot.key},
                    {"title", plot.title},
+                   {"x_label", plot.x_label},
                    {"y_label", plot.y_label},
                    {"series", std::move(series)}});
   }

@@ -31,8 +31,9 @@ struct ReportRobot {
 };
 
 // kEstimated: by odometry; kCorrected: odometry moved by patch alignment; kLocalized: odometry
-// corrected by vision localization (the scavenger hunt).
-enum class TrajectoryKind { kTrue, kEstimated, kCorrected, kLocalized };
+// corrected by vision localization (the scavenger hunt); kRecorded: the poses a dataset came
+// with (`hobos map`).
+enum class TrajectoryKind { kTrue, kEstimated, kCorrected, kLocalized, kRecorded };
 
 struct ReportTrajectory {
   std::size_t robot = 0;  // index into ReportPage::robots
@@ -62,6 +63,7 @@ struct ReportPlot {
   std::string title;
   std::string y_label;
   std::vector<ReportSeries> series;
+  std::string x_label = "simulated time (s)";  // what the series' time_s hold
 };
 
 struct ReportPage {

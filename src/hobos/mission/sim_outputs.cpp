@@ -9,6 +9,7 @@
 #include "hobos/io/metrics_csv.h"
 #include "hobos/io/ply_writer.h"
 #include "hobos/io/trajectory_file.h"
+#include "hobos/mission/sim_report.h"
 
 namespace hobos::mission {
 namespace {
@@ -128,6 +129,7 @@ void writeSimOutputs(const std::filesystem::path& dir, const SimMissionResult& r
       {"real_time_factor", result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0},
   };
   io::writeMetricsFiles(dir / "metrics.json", metrics);
+  writeReportPage(dir / "report.html", simReportPage(result, metrics));
 }
 
 }  // namespace hobos::mission

@@ -1,7 +1,7 @@
 #pragma once
 // What `hobos sim` writes: each robot's map as PLY and the merged map as PLY and GLB, the kept depth
-// images as PNG, trajectories (true and estimated) in TUM format, and metrics.json with
-// metrics.csv beside it.
+// images as PNG, trajectories (true and estimated) in TUM format, metrics.json with
+// metrics.csv beside it, and report.html (sim_report.h).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
