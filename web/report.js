@@ -397,6 +397,18 @@ function buildView({ THREE, OrbitControls }) {
     if (data.objects.length) {
       layers.push(['found objects', markerLayer(data.objects, 0.35, 0), true, null]);
     }
+    // Cell layers (the exploration frontier): a square point per cell, off at first.
+    for (const c of data.cells ?? []) {
+      const centers = undelta(c.center_deltas, 3).map((v) => v * step);
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(centers, 3));
+      const points = new THREE.Points(geometry, new THREE.PointsMaterial({
+        color: new THREE.Color(0.95, 0.75, 0.1), size: c.cell_m, transparent: true, opacity: 0.6 }));
+      const group = new THREE.Group();
+      group.add(points);
+      layers.push([c.name, group, false, null]);
+      notes.push(`${c.name}: ${centers.length / 3} cells of ${c.cell_m} m`);
+    }
     for (const [name, group, shown] of layers) {
       group.visible = shownLayers.has(name) ? shownLayers.get(name) : shown;
       scene.add(group);

@@ -113,13 +113,40 @@ TEST(StopNavigator, BacksOffFromWhatItBumpsAndGoesRound) {
 TEST(StopNavigator, MovesAwayFromABumpBehindIt) {
   StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
   const sim::Pose2d pose{3.0, 2.0, 0.0};
-  // Touched in front: it reverses; touched behind (say while reversing): it drives forward.
+  // Touched in front: it reverses; touched behind, later: it drives forward.
   navigator.onBump(10.0, pose, Vec3d(0.2, 0.0, 0.05));
   EXPECT_LT(navigator.step(10.05, pose, {}).v_mps, 0.0);
-  navigator.onBump(10.1, pose, Vec3d(-0.2, 0.05, 0.05));
-  const sim::Velocity away = navigator.step(10.15, pose, {});
+  navigator.onBump(14.0, pose, Vec3d(-0.2, 0.05, 0.05));
+  const sim::Velocity away = navigator.step(14.05, pose, {});
   EXPECT_GT(away.v_mps, 0.0);
   EXPECT_EQ(away.w_rps, 0.0);
+}
+
+TEST(StopNavigator, WedgedBetweenAContactInFrontAndOneBehindItTurnsAndLeavesSideways) {
+  // As in the office: touched at its front right, backed into something at its back left.
+  StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
+  sim::Pose2d pose{3.0, 2.0, -2.41};
+  const std::vector<Vec3d> contacts_robot{{0.23, -0.10, 0.05}, {-0.18, 0.19, 0.05}};
+  navigator.onBump(10.0, pose, contacts_robot[0]);
+  EXPECT_LT(navigator.step(10.05, pose, {}).v_mps, 0.0);
+  navigator.onBump(10.6, pose, contacts_robot[1]);
+  // It turns on the spot until its axis points out of the wedge, then drives out.
+  double t = 10.65;
+  sim::Velocity v = navigator.step(t, pose, {});
+  EXPECT_EQ(v.v_mps, 0.0);
+  EXPECT_NE(v.w_rps, 0.0);
+  for (int k = 0; k < 200 && v.v_mps == 0.0; ++k) {
+    pose.yaw_rad = sim::wrapAngle(pose.yaw_rad + v.w_rps * 0.05);
+    t += 0.05;
+    v = navigator.step(t, pose, {});
+  }
+  ASSERT_NE(v.v_mps, 0.0);
+  EXPECT_EQ(v.w_rps, 0.0);
+  // The way it moves leads away from both contacts (as they were, in the world).
+  const Vec3d motion = std::copysign(1.0, v.v_mps) * Vec3d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad), 0.0);
+  const sim::Pose2d wedged{3.0, 2.0, -2.41};
+  for (const Vec3d& c : contacts_robot)
+    EXPECT_LT(motion.dot(sim::toTransform(wedged, 0.0).linear() * c), 0.0);
 }
 
 TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {

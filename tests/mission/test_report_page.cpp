@@ -75,6 +75,13 @@ TEST(ReportPage, ExploreReportOpensInChromiumWithTheMissionsNumbers) {
   EXPECT_GT(drawn, 0.05 * total);
   EXPECT_LT(drawn, total);
   EXPECT_NE(built.find("map: "), std::string::npos);  // the mesh layer's note
+  // The fleet's frontier as a layer (off at first), every cell of it, each inside the box.
+  ASSERT_FALSE(result.frontier_world.empty());
+  for (const Vec3d& c : result.frontier_world) EXPECT_TRUE(world.explore_box.contains(c));
+  char frontier_note[96];
+  std::snprintf(frontier_note, sizeof(frontier_note), "frontier (the fleet's grid): %zu cells of ",
+                result.frontier_world.size());
+  EXPECT_NE(unescapeHtml(built).find(frontier_note), std::string::npos) << frontier_note;
 
   // Coverage: the fleet's and each robot's curves end at metrics.json's values.
   const DrawnPlot coverage = drawnPlot(built, "coverage");

@@ -122,6 +122,30 @@ TEST(DiffDrive, StopsBeforeAWallAndReportsTheCollision) {
   EXPECT_LT(back.delta.x_m, 0.0);
 }
 
+TEST(DiffDrive, TurningOnTheSpotNeverCollides) {
+  // A post 2 cm thick inside the footprint, between two of the 16 rim rays (22.5 degrees
+  // apart) at yaw 0: the pose counts as clear, but the rays of a turned pose meet the post.
+  // The disc covers the same floor at every yaw, so the turn is made; driving on is not.
+  WorldMesh mesh = floorWorld();
+  const double bearing = 11.25 * M_PI / 180.0;
+  mesh.append(boxMesh(Vec3d(0.2 * std::cos(bearing) - 0.01, 0.2 * std::sin(bearing) - 0.01, 0.0),
+                      Vec3d(0.2 * std::cos(bearing) + 0.01, 0.2 * std::sin(bearing) + 0.01, 1.0),
+                      "post"));
+  const RayCaster world(mesh);
+  DiffDriveConfig config;
+  DiffDriveRobot robot(config, Pose2d{0.0, 0.0, 0.0});
+  ASSERT_TRUE(robot.footprintClear(robot.pose(), world));
+  ASSERT_FALSE(robot.footprintClear(Pose2d{0.0, 0.0, bearing}, world));
+  double turned = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    const StepResult r = robot.step(0.05, 0.0, 0.5, world);
+    EXPECT_FALSE(r.collided) << i;
+    turned += r.delta.yaw_rad;
+  }
+  EXPECT_GT(turned, 0.3);
+  EXPECT_TRUE(robot.step(0.05, 0.3, 0.0, world).collided);  // the post is still in the way
+}
+
 TEST(DiffDrive, NoTunnellingThroughAThinWallAtLargeSteps) {
   for (const double thickness : {0.01, 0.0}) {  // a 1 cm box wall and a single quad
     WorldMesh mesh = floorWorld();

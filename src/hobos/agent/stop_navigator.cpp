@@ -29,6 +29,9 @@ bool StopNavigatorConfig::isValid(std::string* error) const {
   if (!(ir_escape_mps > 0.0)) return fail("ir_escape_mps must be > 0");
   if (!(bump_back_off_m >= 0.0)) return fail("bump_back_off_m must be >= 0");
   if (!(bump_back_off_mps > 0.0)) return fail("bump_back_off_mps must be > 0");
+  if (!(bump_escape_window_s >= 0.0)) return fail("bump_escape_window_s must be >= 0");
+  if (!(bump_escape_min_angle_rad >= M_PI / 2 && bump_escape_min_angle_rad <= M_PI))
+    return fail("bump_escape_min_angle_rad must be in [pi/2, pi]");
   if (max_plan_failures < 1) return fail("max_plan_failures must be >= 1");
   if (!(retry_after_s >= 0.0)) return fail("retry_after_s must be >= 0");
   if (!(stall_timeout_s > 0.0)) return fail("stall_timeout_s must be > 0");
@@ -155,9 +158,10 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
 
 void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& contact_robot) {
   ++bumps_;
-  backing_until_s_ = time_s + config_.bump_back_off_m / config_.bump_back_off_mps;
-  // Away from the contact: reversing into what is behind bumped at every step for ever.
-  backing_mps_ = contact_robot.x() >= 0.0 ? -config_.bump_back_off_mps : config_.bump_back_off_mps;
+  const Vec3d direction_world =
+      sim::toTransform(pose, 0.0).linear() * Vec3d(contact_robot.x(), contact_robot.y(), 0.0);
+  if (direction_world.norm() > 0.0) recent_contacts_.emplace_back(time_s, direction_world.normalized());
+  startBumpEscape(time_s, pose);
   // The bumper knows where on its rim it was touched, not the obstacle's extent: the marks
   // cover the rim's tangent there, as wide as the robot.
   const Transform T_world_robot = sim::toTransform(pose, 0.0);
@@ -171,6 +175,42 @@ void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& 
     markHit(time_s + config_.bump_memory_s, T_world_robot * (contact_robot + k * step_m * tangent),
             &changes);
   repair(time_s, pose, changes);
+}
+
+// Away from the recent contacts: reversing into what was behind, or out of a wedge between a
+// contact in front and one behind, bumped at every step for ever.
+void StopNavigator::startBumpEscape(double time_s, const sim::Pose2d& pose) {
+  std::erase_if(recent_contacts_, [&](const auto& c) {
+    return time_s - c.first > config_.bump_escape_window_s;
+  });
+  escaping_bump_ = true;
+  backing_until_s_ = time_s + config_.bump_back_off_m / config_.bump_back_off_mps;
+  const Vec3d axis(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad), 0.0);
+  const double most_cos = std::cos(config_.bump_escape_min_angle_rad);
+  const auto leads_away = [&](const Vec3d& way) {
+    return std::all_of(recent_contacts_.begin(), recent_contacts_.end(),
+                       [&](const auto& c) { return way.dot(c.second) <= most_cos; });
+  };
+  escape_turning_ = false;
+  escape_yaw_rad_ = pose.yaw_rad;
+  for (const double sign : {-1.0, 1.0})
+    if (leads_away(sign * axis)) {
+      escape_sign_ = sign;
+      return;
+    }
+  // Against the sum of the contacts' directions; opposite contacts: square to the last one.
+  Vec3d away = Vec3d::Zero();
+  for (const auto& [t, u] : recent_contacts_) away -= u;
+  if (away.norm() < 0.2) {
+    const Vec3d& u = recent_contacts_.back().second;
+    away = Vec3d(-u.y(), u.x(), 0.0);
+  }
+  const double way = std::atan2(away.y(), away.x());
+  // Forward or back, whichever needs the smaller turn.
+  escape_sign_ = std::cos(way - pose.yaw_rad) >= 0.0 ? 1.0 : -1.0;
+  escape_yaw_rad_ = escape_sign_ > 0.0 ? way : sim::wrapAngle(way + M_PI);
+  escape_turning_ = true;
+  escape_turn_until_s_ = time_s + M_PI / config_.look_turn_rate_rps + 1.0;
 }
 
 void StopNavigator::repair(double time_s, const sim::Pose2d& pose,
@@ -197,7 +237,17 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
                                   const std::vector<RangeReading>& readings) {
   if (state_ == NavigationState::kDone) return {};
   markReadings(time_s, pose, readings);
-  if (time_s < backing_until_s_) return {backing_mps_, 0.0};
+  if (escaping_bump_) {
+    const double error = sim::wrapAngle(escape_yaw_rad_ - pose.yaw_rad);
+    if (escape_turning_ && std::abs(error) > 0.1 && time_s < escape_turn_until_s_)
+      return {0.0, std::copysign(config_.look_turn_rate_rps, error)};
+    if (escape_turning_) {  // aligned: now the drive
+      escape_turning_ = false;
+      backing_until_s_ = time_s + config_.bump_back_off_m / config_.bump_back_off_mps;
+    }
+    if (time_s < backing_until_s_) return {escape_sign_ * config_.bump_back_off_mps, 0.0};
+    escaping_bump_ = false;
+  }
   if (state_ == NavigationState::kLooking) {
     turned_rad_ += std::abs(sim::wrapAngle(pose.yaw_rad - last_yaw_rad_));
     last_yaw_rad_ = pose.yaw_rad;

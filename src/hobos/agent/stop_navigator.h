@@ -34,10 +34,14 @@ struct StopNavigatorConfig {
   double ir_escape_mps = 0.15;     // ... at this speed before following the path again
   double block_memory_s = 8.0;     // a sensed mark is forgotten after this long
   double bump_memory_s = 60.0;     // ... and a bump's: what the sensors miss is seldom a person
-  // After a bump the robot moves this far away from the contact (back from one in front,
-  // forward from one behind) ...
+  // After a bump the robot moves this far away from the contacts of the last
+  // bump_escape_window_s: back (or forward) along its axis when that way makes at least
+  // bump_escape_min_angle_rad with every one of them; otherwise it first turns on the spot to
+  // the way out, against the sum of their directions (sideways out of a wedge) ...
   double bump_back_off_m = 0.15;
   double bump_back_off_mps = 0.1;  // ... at this speed
+  double bump_escape_window_s = 3.0;
+  double bump_escape_min_angle_rad = 100.0 * M_PI / 180.0;
   int max_plan_failures = 3;
   double retry_after_s = 2.0;  // a failed plan is tried again after this long (people move)
   double stall_timeout_s = 30.0;
@@ -102,8 +106,13 @@ class StopNavigator {
   double failed_at_s_ = -1e300;
   double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
   double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
+  // The way out after a bump: turn to escape_yaw_rad_, then drive escape_sign_ (+1 forward, -1
+  // back) until backing_until_s_.
+  void startBumpEscape(double time_s, const sim::Pose2d& pose);
+  std::vector<std::pair<double, Vec3d>> recent_contacts_;  // (time, unit direction, world)
+  bool escaping_bump_ = false, escape_turning_ = false;
+  double escape_yaw_rad_ = 0.0, escape_sign_ = -1.0, escape_turn_until_s_ = 0.0;
   double backing_until_s_ = -1e300;
-  double backing_mps_ = 0.0;  // signed: away from the last contact
   int halt_turn_sign_ = 0;  // the way it turns from what the infrared sees (0: nothing close)
   double escaping_until_s_ = -1e300;
   std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten

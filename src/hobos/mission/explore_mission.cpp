@@ -9,6 +9,7 @@
 
 #include "hobos/core/error.h"
 #include "hobos/explore/cell_status.h"
+#include "hobos/explore/grid_merge.h"
 #include "hobos/mission/explore_scene.h"
 #include "hobos/sim/sim_clock.h"
 
@@ -238,6 +239,13 @@ ExploreMissionResult runExploreMission(const sim::World& world, const ExploreMis
     }
   }
   result.patches = patch_traffic.traffic();
+  // The fleet's frontier: the border cells of the union of the robots' grids.
+  explore::ExplorationGrid fleet_grid = robots.front().agent->grid();
+  for (std::size_t i = 1; i < robots.size(); ++i)
+    explore::mergeGrid(fleet_grid, robots[i].agent->grid());
+  result.grid_cell_m = fleet_grid.cellSize();
+  for (const explore::CellId id : fleet_grid.borderCells())
+    result.frontier_world.push_back(fleet_grid.centerOf(fleet_grid.cellAt(id)));
   if (network) {
     result.links_up_fraction = network->linkStats().links_up_fraction;
     result.partitioned_fraction = network->linkStats().partitioned_fraction;

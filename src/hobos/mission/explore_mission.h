@@ -140,6 +140,9 @@ struct ExploreMissionResult {
                                       // reach each other even through others
   int max_partitions = 1;             // the most groups the fleet was cut into
   TriangleMesh merged_mesh;           // every robot's private patches, coloured by robot
+  // The frontier at the end: centres of the border cells of the union of the robots' grids.
+  std::vector<Vec3d> frontier_world;
+  double grid_cell_m = 0.0;
   MapAccuracy merged_map;             // its vertices against the world's surface
 };
 

@@ -26,6 +26,8 @@ ReportPage exploreReportPage(const ExploreMissionResult& result, const nlohmann:
                (result.robots.size() == 1 ? " robot" : " robots") + ", " + result.strategy;
   page.metrics = metrics;
   page.mesh = result.merged_mesh;
+  if (!result.frontier_world.empty())
+    page.cells.push_back({"frontier (the fleet's grid)", result.grid_cell_m, result.frontier_world});
   ReportPlot coverage{"coverage", "Coverage of the box", "share of the box's cells", {}};
   ReportPlot traffic{"traffic", "HOBOSnet traffic", "MB sent (received dashed)", {}};
   ReportPlot bandwidth{

@@ -1,7 +1,8 @@
 #pragma once
 // The report page (report_page.h) of an exploration mission: the merged map coloured by
 // robot; each robot's true, estimated (odometry) and corrected trajectories; its planned
-// views as intentions; coverage over time for the fleet (grid and ground truth) and per robot
+// views as intentions; the fleet's frontier at the end (border cells of the union of the
+// grids) as a layer; coverage over time for the fleet (grid and ground truth) and per robot
 // (its own grid); with HOBOSnet, each robot's traffic and bandwidth over time; with alignment,
 // how far it moved each robot's poses (trajectory_plots.h); metrics.json.
 

@@ -144,6 +144,12 @@ nlohmann::json pageData(const ReportPage& page, const ReportPageConfig& config) 
                             {"source_points", t.positions_world.size()},
                             {"position_deltas", deltas(steps(kept, config.position_step_m), 3)}});
   }
+  // Cell layers: centres on the step grid, as differences.
+  nlohmann::json cells = nlohmann::json::array();
+  for (const ReportCells& c : page.cells)
+    cells.push_back({{"name", c.name},
+                     {"cell_m", c.cell_m},
+                     {"center_deltas", deltas(steps(c.centers_world, config.position_step_m), 3)}});
   return {{"version", kReportFormatVersion},
           {"live", page.live},
           {"title", page.title},
@@ -155,6 +161,7 @@ nlohmann::json pageData(const ReportPage& page, const ReportPageConfig& config) 
           {"trajectories", std::move(trajectories)},
           {"intentions", markersJson(page.intentions, config.position_step_m)},
           {"objects", markersJson(page.objects, config.position_step_m)},
+          {"cells", std::move(cells)},
           {"plots", plotsJson(page.plots)},
           {"metrics", page.metrics}};
 }
@@ -231,6 +238,14 @@ bool ReportPage::isValid(std::string* error) const {
           !std::isfinite(m.time_s))
         return fail(error, "report page: marker \"" + m.label +
                                "\" has an unknown robot or a value that is not finite");
+  for (const ReportCells& c : cells) {
+    if (!(c.cell_m > 0.0) || !std::isfinite(c.cell_m))
+      return fail(error, "report page: cell layer \"" + c.name + "\" has cells of " +
+                             std::to_string(c.cell_m) + " m");
+    for (const Vec3d& p : c.centers_world)
+      if (!finite(p))
+        return fail(error, "report page: cell layer \"" + c.name + "\" has a centre that is not finite");
+  }
   for (const ReportPlot& plot : plots)
     for (const ReportSeries& s : plot.series) {
       const std::string where =

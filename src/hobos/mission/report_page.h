@@ -66,6 +66,13 @@ struct ReportPlot {
   std::string x_label = "simulated time (s)";  // what the series' time_s hold
 };
 
+// Cells of a grid as an optional layer (the exploration frontier): their centres.
+struct ReportCells {
+  std::string name;  // in the layer's switch and note
+  double cell_m = 0.0;
+  std::vector<Vec3d> centers_world;
+};
+
 struct ReportPage {
   std::string title;
   std::vector<ReportRobot> robots;
@@ -73,6 +80,7 @@ struct ReportPage {
   std::vector<ReportTrajectory> trajectories;
   std::vector<ReportMarker> intentions;
   std::vector<ReportMarker> objects;
+  std::vector<ReportCells> cells;
   std::vector<ReportPlot> plots;
   nlohmann::json metrics;  // as the mission wrote metrics.json (an object)
   // A live page (`hobos explore --serve`): served by a ReportServer, it connects back to it by

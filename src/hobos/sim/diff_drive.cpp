@@ -154,26 +154,28 @@ bool DiffDriveRobot::chordClear(const Pose2d& a, const Pose2d& b, bool check_end
   const double dx = b.x_m - a.x_m;
   const double dy = b.y_m - a.y_m;
   const double length = std::hypot(dx, dy);
-  if (length > 0.0) {
-    // The footprint sweeps the band |lateral| <= r along the chord. A ray parallel to the
-    // chord at lateral offset l starts on the centre line (inside the footprint) and must
-    // reach the footprint's leading edge, sqrt(r^2 - l^2) ahead, plus the chord and the
-    // clearance. Because the rays cover the whole chord, a wall of any thickness is found
-    // whatever the step length: nothing tunnels.
-    const Vec3d direction(dx / length, dy / length, 0.0);
-    const Vec3d lateral(-direction.y(), direction.x(), 0.0);
-    const double radius = config_.footprint_radius_m;
-    for (int level = 0; level < config_.check_heights; ++level) {
-      const Vec3d centre(a.x_m, a.y_m, checkHeight(level));
-      for (int j = 0; j < config_.sweep_rays; ++j) {
-        const double offset = radius * (2.0 * j / (config_.sweep_rays - 1) - 1.0);
-        const double lead = std::sqrt(std::max(0.0, radius * radius - offset * offset));
-        const Vec3d origin = centre + offset * lateral;
-        const double reach = lead + length + config_.clearance_m;
-        if (const auto hit = world.castRay(origin, direction, reach)) {
-          if (contact) *contact = {origin + hit->distance_m * direction, hit->normal_world};
-          return false;
-        }
+  // Turning on the spot, the disc covers what it covered: nothing new can block it. (Checking
+  // the turned pose's rim rays instead found a wall the robot touched at one yaw within its
+  // radius at the next, and a robot at a wall could never turn away from it.)
+  if (length == 0.0) return true;
+  // The footprint sweeps the band |lateral| <= r along the chord. A ray parallel to the
+  // chord at lateral offset l starts on the centre line (inside the footprint) and must
+  // reach the footprint's leading edge, sqrt(r^2 - l^2) ahead, plus the chord and the
+  // clearance. Because the rays cover the whole chord, a wall of any thickness is found
+  // whatever the step length: nothing tunnels.
+  const Vec3d direction(dx / length, dy / length, 0.0);
+  const Vec3d lateral(-direction.y(), direction.x(), 0.0);
+  const double radius = config_.footprint_radius_m;
+  for (int level = 0; level < config_.check_heights; ++level) {
+    const Vec3d centre(a.x_m, a.y_m, checkHeight(level));
+    for (int j = 0; j < config_.sweep_rays; ++j) {
+      const double offset = radius * (2.0 * j / (config_.sweep_rays - 1) - 1.0);
+      const double lead = std::sqrt(std::max(0.0, radius * radius - offset * offset));
+      const Vec3d origin = centre + offset * lateral;
+      const double reach = lead + length + config_.clearance_m;
+      if (const auto hit = world.castRay(origin, direction, reach)) {
+        if (contact) *contact = {origin + hit->distance_m * direction, hit->normal_world};
+        return false;
       }
     }
   }
