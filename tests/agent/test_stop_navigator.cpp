@@ -10,24 +10,12 @@
 #include "hobos/sim/mesh_shapes.h"
 #include "hobos/sim/proximity_sensors.h"
 #include "hobos/sim/ray_caster.h"
+#include "support/room_plan.h"
 
 namespace hobos::agent {
 namespace {
 
-// An 8 m x 4 m room on a 0.1 m plan: its walls blocked, nothing else.
-plan::GridMap roomPlan() {
-  plan::GridMap map(80, 40);
-  map.setGeometry(0.1, 0.0, 0.0);
-  for (int x = 0; x < 80; ++x) {
-    map.set({x, 0}, plan::CellState::kOccupied);
-    map.set({x, 39}, plan::CellState::kOccupied);
-  }
-  for (int y = 0; y < 40; ++y) {
-    map.set({0, y}, plan::CellState::kOccupied);
-    map.set({79, y}, plan::CellState::kOccupied);
-  }
-  return map;
-}
+using test::roomPlan;
 
 struct DriveResult {
   std::size_t reached = 0, skipped = 0, sensed = 0, replans = 0;

@@ -307,12 +307,15 @@ TEST(BottleneckPlans, TinyPlansAgainstTheBestPartition) {
 constexpr int kMaxEqualizedSpread = 12;
 constexpr double kMaxEqualizedImbalance = 1.25;
 
+std::vector<BottleneckCase> largerPlans() {
+  return {{"two 10x10 rooms, corridor 5", roomChain(2, 10, 10, 5, 5)},
+          {"two 10x10 rooms, corridor 1 at a corner", roomChain(2, 10, 10, 1, 0)},
+          {"chain of four 8x8 rooms, corridors 3", roomChain(4, 8, 8, 3, 4)},
+          {"chain of six 6x6 rooms, corridors 1", roomChain(6, 6, 6, 1, 0)}};
+}
+
 TEST(BottleneckPlans, RoomsThroughOneSquareCorridors) {
-  const std::vector<BottleneckCase> cases{
-      {"two 10x10 rooms, corridor 5", roomChain(2, 10, 10, 5, 5)},
-      {"two 10x10 rooms, corridor 1 at a corner", roomChain(2, 10, 10, 1, 0)},
-      {"chain of four 8x8 rooms, corridors 3", roomChain(4, 8, 8, 3, 4)},
-      {"chain of six 6x6 rooms, corridors 1", roomChain(6, 6, 6, 1, 0)}};
+  const std::vector<BottleneckCase> cases = largerPlans();
   for (const bool paper_sampler : {true, false}) {
     Runs runs;
     for (const BottleneckCase& c : cases)
@@ -344,11 +347,7 @@ TEST(BottleneckPlans, RoomsThroughOneSquareCorridors) {
 constexpr double kMaxDistributedImbalance = 1.4;
 
 TEST(BottleneckPlans, DistributedSamplerThroughOneSquareCorridors) {
-  const std::vector<BottleneckCase> cases{
-      {"two 10x10 rooms, corridor 5", roomChain(2, 10, 10, 5, 5)},
-      {"two 10x10 rooms, corridor 1 at a corner", roomChain(2, 10, 10, 1, 0)},
-      {"chain of four 8x8 rooms, corridors 3", roomChain(4, 8, 8, 3, 4)},
-      {"chain of six 6x6 rooms, corridors 1", roomChain(6, 6, 6, 1, 0)}};
+  const std::vector<BottleneckCase> cases = largerPlans();
   for (const bool paper_sampler : {true, false}) {
     Runs runs;
     long transfers = 0;

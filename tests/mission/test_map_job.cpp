@@ -12,6 +12,7 @@
 #include "hobos/io/seven_scenes_writer.h"
 #include "hobos/mission/map_job.h"
 #include "hobos/sim/demo_world.h"
+#include "support/demo_dataset.h"
 #include "support/export_readers.h"
 #include "support/metrics_csv_check.h"
 #include "support/temp_folder.h"
@@ -24,13 +25,8 @@ TEST(MapJob, DemoRoomMappedOnTheTruthAndWrittenOut) {
   const test::TempFolder temp("hobos_map_job");
   const fs::path& dir = temp.path();
   const fs::path dataset = dir / "dataset";
-  fs::create_directories(dataset);
   const sim::AnalyticScene scene = sim::demoRoom();
-  const PinholeIntrinsics K = sim::demoCamera();
-  const auto poses = sim::demoTrajectory(24);
-  io::writeSevenScenesIntrinsics(dataset, K);
-  for (std::size_t i = 0; i < poses.size(); ++i)
-    io::writeSevenScenesFrame(dataset, i, scene.renderDepth(K, poses[i]), poses[i]);
+  const auto poses = test::writeDemoDataset(dataset, 24);
 
   MapJobConfig config;
   config.map.integrator.truncation_m = 0.2f;

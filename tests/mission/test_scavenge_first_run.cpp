@@ -10,24 +10,12 @@
 #include "hobos/mission/sim_mission.h"
 #include "hobos/sim/mesh_shapes.h"
 #include "hobos/sim/ray_caster.h"
+#include "support/room_plan.h"
 
 namespace hobos::mission {
 namespace {
 
-// An 8 m x 4 m room on a 0.1 m plan: its walls blocked, nothing else.
-plan::GridMap roomPlan() {
-  plan::GridMap map(80, 40);
-  map.setGeometry(0.1, 0.0, 0.0);
-  for (int x = 0; x < 80; ++x) {
-    map.set({x, 0}, plan::CellState::kOccupied);
-    map.set({x, 39}, plan::CellState::kOccupied);
-  }
-  for (int y = 0; y < 40; ++y) {
-    map.set({0, y}, plan::CellState::kOccupied);
-    map.set({79, y}, plan::CellState::kOccupied);
-  }
-  return map;
-}
+using test::roomPlan;
 
 FirstRun firstRunPast(bool crate) {
   sim::WorldMesh world = sim::boxMesh(Vec3d(0.05, 0.05, 0), Vec3d(7.95, 3.95, 1.5), "room", true);

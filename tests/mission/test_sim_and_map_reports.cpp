@@ -14,6 +14,7 @@
 #include "hobos/mission/sim_mission.h"
 #include "hobos/mission/sim_outputs.h"
 #include "hobos/sim/demo_world.h"
+#include "support/demo_dataset.h"
 #include "support/report_browser.h"
 #include "support/small_room.h"
 #include "support/temp_folder.h"
@@ -98,13 +99,7 @@ TEST(SimAndMapReports, MapReportShowsTheCameraPathAndAPointPerFrame) {
     GTEST_SKIP() << kChromium << " is absent: install Debian's chromium (scripts/setup does)";
   const test::TempFolder folder("map_report");
   const fs::path dataset = folder.path() / "dataset";
-  fs::create_directories(dataset);
-  const sim::AnalyticScene scene = sim::demoRoom();
-  const PinholeIntrinsics K = sim::demoCamera();
-  const auto poses = sim::demoTrajectory(24);
-  io::writeSevenScenesIntrinsics(dataset, K);
-  for (std::size_t i = 0; i < poses.size(); ++i)
-    io::writeSevenScenesFrame(dataset, i, scene.renderDepth(K, poses[i]), poses[i]);
+  const auto poses = test::writeDemoDataset(dataset, 24);
   MapJobConfig config;
   config.map.integrator.truncation_m = 0.2f;
   config.frame_step = 2;

@@ -22,25 +22,23 @@ ReportPage simReportPage(const SimMissionResult& result, const nlohmann::json& m
     page.trajectories.push_back({i, TrajectoryKind::kTrue, positionsOf(run.true_trajectory)});
     page.trajectories.push_back(
         {i, TrajectoryKind::kEstimated, positionsOf(run.estimated_trajectory)});
-    ReportSeries estimated = distanceOverTime(run.true_trajectory, run.estimated_trajectory);
-    estimated.key = key + "-estimated";
-    estimated.name = run.name + ", estimated";
-    estimated.robot = i;
-    error.series.push_back(std::move(estimated));
+    // A series of robot i's, named.
+    const auto named = [&](ReportSeries s, const std::string& suffix, bool dashed) {
+      s.key = key + (suffix.empty() ? "" : "-" + suffix);
+      s.name = run.name + (suffix.empty() ? "" : ", " + suffix);
+      s.robot = i;
+      s.dashed = dashed;
+      return s;
+    };
+    error.series.push_back(named(distanceOverTime(run.true_trajectory, run.estimated_trajectory),
+                                 "estimated", false));
     if (run.corrected_trajectory.empty()) continue;
     page.trajectories.push_back(
         {i, TrajectoryKind::kCorrected, positionsOf(run.corrected_trajectory)});
-    ReportSeries corrected = distanceOverTime(run.true_trajectory, run.corrected_trajectory);
-    corrected.key = key + "-corrected";
-    corrected.name = run.name + ", corrected";
-    corrected.robot = i;
-    corrected.dashed = true;
-    error.series.push_back(std::move(corrected));
-    ReportSeries moved = distanceOverTime(run.estimated_trajectory, run.corrected_trajectory);
-    moved.key = key;
-    moved.name = run.name;
-    moved.robot = i;
-    corrections.series.push_back(std::move(moved));
+    error.series.push_back(named(distanceOverTime(run.true_trajectory, run.corrected_trajectory),
+                                 "corrected", true));
+    corrections.series.push_back(
+        named(distanceOverTime(run.estimated_trajectory, run.corrected_trajectory), "", false));
   }
   page.plots.push_back(std::move(error));
   if (!corrections.series.empty()) page.plots.push_back(std::move(corrections));
