@@ -158,13 +158,14 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
 
 void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& contact_robot) {
   ++bumps_;
+  const Transform T_world_robot = sim::toTransform(pose, 0.0);
   const Vec3d direction_world =
-      sim::toTransform(pose, 0.0).linear() * Vec3d(contact_robot.x(), contact_robot.y(), 0.0);
-  if (direction_world.norm() > 0.0) recent_contacts_.emplace_back(time_s, direction_world.normalized());
+      T_world_robot.linear() * Vec3d(contact_robot.x(), contact_robot.y(), 0.0);
+  if (direction_world.norm() > 0.0)
+    recent_contacts_.emplace_back(time_s, direction_world.normalized());
   startBumpEscape(time_s, pose);
   // The bumper knows where on its rim it was touched, not the obstacle's extent: the marks
   // cover the rim's tangent there, as wide as the robot.
-  const Transform T_world_robot = sim::toTransform(pose, 0.0);
   const Vec3d radial(contact_robot.x(), contact_robot.y(), 0.0);
   const Vec3d tangent =
       radial.norm() > 0.0 ? Vec3d(-radial.y(), radial.x(), 0.0).normalized() : Vec3d::UnitY();
