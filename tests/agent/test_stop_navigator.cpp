@@ -24,21 +24,34 @@ struct DriveResult {
   double time_s = 0.0;
 };
 
-// Drives the simulated robot with the navigator until done (or 200 s); the world has the
-// room's walls and, if given, a column of radius 0.3 m and a crate the plan does not show.
-DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen::Vector2d> column,
-                  std::optional<sim::WorldMesh> crate = std::nullopt) {
-  sim::WorldMesh world = sim::boxMesh(Vec3d(0.05, 0.05, 0), Vec3d(7.95, 3.95, 1.5), "room", true);
-  if (column) world.append(sim::cylinderMesh(Vec3d(column->x(), column->y(), 0), 0.3, 1.5, "col"));
-  if (crate) world.append(*crate);
-  const sim::RayCaster caster(world);
-  sim::DiffDriveConfig body;
-  sim::DiffDriveRobot robot(body, {0.8, 2.0, 0.0});
-  std::vector<sim::ProximitySensor> sensors;
-  for (const auto& c : sim::hobosInfraredPair()) sensors.emplace_back(c);
+StopNavigatorConfig slowConfig() {
   StopNavigatorConfig config;
   config.tracker.reference_speed_mps = config.tracker.max_speed_mps = 0.3;
-  StopNavigator navigator(roomPlan(), stops, config);
+  return config;
+}
+
+// The room's walls and, if given, a column of radius 0.3 m and more geometry, which the plan
+// does not show unless it is a plan of the scene's own.
+struct Scene {
+  std::optional<Eigen::Vector2d> column;
+  std::optional<sim::WorldMesh> extra;
+  plan::GridMap plan = roomPlan();
+  StopNavigatorConfig config = slowConfig();
+  sim::Pose2d start{0.8, 2.0, 0.0};
+};
+
+// Drives the simulated robot with the navigator until done (or 200 s).
+DriveResult drive(const std::vector<Eigen::Vector2d>& stops, const Scene& scene = {}) {
+  const std::optional<Eigen::Vector2d>& column = scene.column;
+  sim::WorldMesh world = sim::boxMesh(Vec3d(0.05, 0.05, 0), Vec3d(7.95, 3.95, 1.5), "room", true);
+  if (column) world.append(sim::cylinderMesh(Vec3d(column->x(), column->y(), 0), 0.3, 1.5, "col"));
+  if (scene.extra) world.append(*scene.extra);
+  const sim::RayCaster caster(world);
+  sim::DiffDriveConfig body;
+  sim::DiffDriveRobot robot(body, scene.start);
+  std::vector<sim::ProximitySensor> sensors;
+  for (const auto& c : sim::hobosInfraredPair()) sensors.emplace_back(c);
+  StopNavigator navigator(scene.plan, stops, scene.config);
   DriveResult run;
   const double dt = 0.05;
   std::uint64_t tick = 0;
@@ -65,7 +78,7 @@ DriveResult drive(const std::vector<Eigen::Vector2d>& stops, std::optional<Eigen
 }
 
 TEST(StopNavigator, VisitsEveryStopAndLooksRound) {
-  const DriveResult run = drive({{3.0, 1.0}, {6.5, 3.0}, {1.5, 3.0}}, std::nullopt);
+  const DriveResult run = drive({{3.0, 1.0}, {6.5, 3.0}, {1.5, 3.0}});
   std::printf("  %zu stops in %.1f s\n", run.reached, run.time_s);
   EXPECT_EQ(run.reached, 3U);
   EXPECT_EQ(run.skipped, 0U);
@@ -75,7 +88,7 @@ TEST(StopNavigator, VisitsEveryStopAndLooksRound) {
 
 TEST(StopNavigator, GoesRoundAnObstacleThePlanDoesNotShow) {
   // The column stands on the straight line to the stop.
-  const DriveResult run = drive({{6.5, 2.0}}, Eigen::Vector2d(3.5, 2.0));
+  const DriveResult run = drive({{6.5, 2.0}}, {.column = Eigen::Vector2d(3.5, 2.0)});
   std::printf("  reached %zu in %.1f s, %zu cells sensed, %zu repairs, %.2f m from it at least\n",
               run.reached, run.time_s, run.sensed, run.replans, run.closest_to_obstacle_m);
   EXPECT_EQ(run.reached, 1U);
@@ -85,11 +98,25 @@ TEST(StopNavigator, GoesRoundAnObstacleThePlanDoesNotShow) {
   EXPECT_GT(run.closest_to_obstacle_m, 0.05);
 }
 
+TEST(StopNavigator, ProgressIsAlongThePathSoAWayRoundAWallIsNoStall) {
+  // A wall across the room from the south, open at its north end: the stop beyond it is 1.6 m
+  // away, the way round about 7 m, and its first 5 m come no nearer to the stop.
+  Scene scene{.extra = sim::boxMesh(Vec3d(4.0, 0.05, 0), Vec3d(4.1, 2.5, 1.5), "wall", false),
+              .start = {3.2, 0.6, M_PI / 2}};
+  for (int y = 0; y < 25; ++y) scene.plan.set({40, y}, plan::CellState::kOccupied);
+  scene.config.stall_timeout_s = 8.0;
+  const DriveResult run = drive({{4.8, 0.6}}, scene);
+  std::printf("  reached %zu, skipped %zu in %.1f s\n", run.reached, run.skipped, run.time_s);
+  EXPECT_EQ(run.reached, 1U);
+  EXPECT_EQ(run.skipped, 0U);
+  EXPECT_EQ(run.bumps, 0U);
+}
+
 TEST(StopNavigator, BacksOffFromWhatItBumpsAndGoesRound) {
   // A crate 7 cm high, below the infrared beams (10 cm), across the straight line to the stop.
   const sim::WorldMesh crate =
       sim::boxMesh(Vec3d(3.3, 1.4, 0.0), Vec3d(3.7, 2.6, 0.07), "crate", false);
-  const DriveResult run = drive({{6.5, 2.0}}, std::nullopt, crate);
+  const DriveResult run = drive({{6.5, 2.0}}, {.extra = crate});
   std::printf("  reached %zu in %.1f s, %zu bumps, %zu repairs\n", run.reached, run.time_s,
               run.bumps, run.replans);
   EXPECT_EQ(run.reached, 1U);
@@ -159,8 +186,34 @@ TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {
   EXPECT_GT(navigator.step(0.65, pose, readings(0.22, 0.20)).w_rps, 0.0);
 }
 
+TEST(StopNavigator, ClearOfWhatHaltedItItStepsStraightOnButNeverIntoWhatThePlanBlocks) {
+  // The room's west wall, grown by the robot's radius, blocks x < 0.4 m for the robot's centre.
+  const auto pair = sim::hobosInfraredPair();
+  const std::vector<RangeReading> close{{pair[0].T_robot_sensor, 0.20},
+                                        {pair[1].T_robot_sensor, 0.22}};
+  const std::vector<RangeReading> clear{{pair[0].T_robot_sensor, std::nullopt},
+                                        {pair[1].T_robot_sensor, std::nullopt}};
+  const auto after_halt = [&](const sim::Pose2d& pose) {
+    StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
+    (void)navigator.step(0.0, pose, close);
+    return navigator.step(0.05, pose, clear);
+  };
+  const double straight_on = StopNavigatorConfig{}.ir_escape_mps;
+  // On free floor, facing free floor: the step straight on.
+  EXPECT_EQ(after_halt({2.0, 2.0, M_PI}).v_mps, straight_on);
+  // Facing the wall, 0.3 m on would be in the grown wall: it follows its path instead (which
+  // first turns it round, on the spot).
+  const sim::Velocity at_wall = after_halt({0.6, 2.0, M_PI});
+  EXPECT_EQ(at_wall.v_mps, 0.0);
+  EXPECT_NE(at_wall.w_rps, 0.0);
+  // Already in the grown wall and facing out: straight on, off what the plan blocks.
+  EXPECT_EQ(after_halt({0.35, 2.0, 0.0}).v_mps, straight_on);
+  // In it and facing further in: the path.
+  EXPECT_EQ(after_halt({0.35, 2.0, M_PI}).v_mps, 0.0);
+}
+
 TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAreRefused) {
-  const DriveResult run = drive({{7.99, 2.0}}, std::nullopt);
+  const DriveResult run = drive({{7.99, 2.0}});
   EXPECT_EQ(run.reached, 1U);
   StopNavigatorConfig bad;
   bad.ir_halt_m = 1.0;  // beyond ir_block_m

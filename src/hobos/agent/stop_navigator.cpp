@@ -73,6 +73,20 @@ std::optional<plan::Cell> StopNavigator::nearestFree(plan::Cell c) const {
   return std::nullopt;
 }
 
+bool StopNavigator::planAllowsStraightOn(const sim::Pose2d& pose, double distance_m) const {
+  const double step_m = 0.5 * known_.resolution();
+  const Eigen::Vector2d heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
+  bool was_free = false;
+  for (double s = 0.0;; s = std::min(distance_m, s + step_m)) {
+    const Eigen::Vector2d p = Eigen::Vector2d(pose.x_m, pose.y_m) + s * heading;
+    const auto cell = known_.cellAt(p.x(), p.y());
+    const bool free = cell && known_.traversable(*cell);
+    if (was_free && !free) return false;  // from free floor into the plan's furniture
+    was_free = free;
+    if (s >= distance_m) return free;
+  }
+}
+
 bool StopNavigator::planToStop(const sim::Pose2d& pose) {
   const plan::GridMap& map = planner_->map();
   const auto here = map.cellAt(pose.x_m, pose.y_m);
@@ -92,6 +106,7 @@ void StopNavigator::followPlannerPath() {
     path_.emplace_back(p.x(), p.y(), 0.0);
   }
   tracker_.setPath(path_);
+  new_path_ = true;
 }
 
 void StopNavigator::nextStop(bool reached) {
@@ -100,7 +115,8 @@ void StopNavigator::nextStop(bool reached) {
   planned_ = false;
   failures_ = 0;
   failed_at_s_ = -1e300;
-  best_distance_m_ = 1e300;
+  to_go_m_ = best_to_go_m_ = kNoPath;
+  stop_started_ = false;
   path_.clear();
   state_ = next_ < stops_.size() ? NavigationState::kDriving : NavigationState::kDone;
 }
@@ -258,9 +274,14 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     }
     return {0.0, config_.look_turn_rate_rps};
   }
-  const double distance = (Eigen::Vector2d(pose.x_m, pose.y_m) - stops_[next_]).norm();
-  if (distance < best_distance_m_ - 0.1) {
-    best_distance_m_ = distance;
+  // Progress is the path still to go, not the distance to the stop: a way round through the
+  // corridor first leads away from a stop in the next room.
+  if (!stop_started_) {
+    stop_started_ = true;
+    progress_time_s_ = time_s;
+  }
+  if (to_go_m_ < best_to_go_m_ - 0.1) {
+    best_to_go_m_ = to_go_m_;
     progress_time_s_ = time_s;
   } else if (time_s - progress_time_s_ > config_.stall_timeout_s) {
     nextStop(false);
@@ -283,7 +304,8 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   // turned to and fro on the spot.
   if (halt_turn_sign_ != 0) {
     halt_turn_sign_ = 0;
-    escaping_until_s_ = time_s + config_.ir_escape_m / config_.ir_escape_mps;
+    if (planAllowsStraightOn(pose, config_.ir_escape_m))
+      escaping_until_s_ = time_s + config_.ir_escape_m / config_.ir_escape_mps;
   }
   if (time_s < escaping_until_s_) return {config_.ir_escape_mps, 0.0};
   if (!planned_) {
@@ -295,6 +317,12 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     }
   }
   const plan::TrackingCommand command = tracker_.update(pose);
+  to_go_m_ = command.remaining_m + command.cross_track_m;
+  if (new_path_) {  // a repaired path's length is where its progress starts, not progress
+    best_to_go_m_ = to_go_m_;
+    new_path_ = false;
+  }
+  const double distance = (Eigen::Vector2d(pose.x_m, pose.y_m) - stops_[next_]).norm();
   if (distance < config_.stop_tolerance_m || command.done) {
     if (!config_.look_around) {
       nextStop(true);

@@ -7,10 +7,11 @@
 // When its bumper touches something (a door jamb missed because the pose has drifted), it
 // backs off, marks the cell it touched and repairs the path the same way.
 // At each stop the robot turns once on the spot, so that its camera sees all round. A stop
-// it cannot reach (after max_plan_failures plans, or no progress for stall_timeout_s) is
-// skipped.
+// it cannot reach (after max_plan_failures plans, or no progress along its path for
+// stall_timeout_s) is skipped.
 
 #include <array>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -30,7 +31,8 @@ struct StopNavigatorConfig {
   double stop_tolerance_m = 0.3;   // a stop is reached this close
   double ir_block_m = 0.6;         // readings closer than this mark the cell they hit
   double ir_halt_m = 0.25;         // closer than this: stop and turn away from it, ...
-  double ir_escape_m = 0.3;        // ... then, clear, drive this far straight on ...
+  double ir_escape_m = 0.3;        // ... then, clear, drive this far straight on (not into
+                                   // what the plan blocks) ...
   double ir_escape_mps = 0.15;     // ... at this speed before following the path again
   double block_memory_s = 8.0;     // a sensed mark is forgotten after this long
   double bump_memory_s = 60.0;     // ... and a bump's: what the sensors miss is seldom a person
@@ -84,6 +86,10 @@ class StopNavigator {
  private:
   [[nodiscard]] std::optional<plan::Cell> nearestFree(plan::Cell c) const;
   bool planToStop(const sim::Pose2d& pose);
+  // Whether driving distance_m straight on keeps the robot's centre off what the floor plan
+  // (grown by the robot's radius) blocks, or brings it off: never from free cells into blocked
+  // ones, and ending on a free one.
+  [[nodiscard]] bool planAllowsStraightOn(const sim::Pose2d& pose, double distance_m) const;
   void followPlannerPath();  // the planner's path, in metres, to the tracker
   void nextStop(bool reached);
   void markReadings(double time_s, const sim::Pose2d& pose,
@@ -105,7 +111,11 @@ class StopNavigator {
   int failures_ = 0;
   double failed_at_s_ = -1e300;
   double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
-  double best_distance_m_ = 1e300, progress_time_s_ = 0.0;
+  // Progress to the stop: the tracked path's length still to go (plus the robot's distance
+  // from it), the least since the last progress, and when that was.
+  static constexpr double kNoPath = std::numeric_limits<double>::infinity();
+  double to_go_m_ = kNoPath, best_to_go_m_ = kNoPath, progress_time_s_ = 0.0;
+  bool stop_started_ = false, new_path_ = false;
   // The way out after a bump: turn to escape_yaw_rad_, then drive escape_sign_ (+1 forward, -1
   // back) until backing_until_s_.
   void startBumpEscape(double time_s, const sim::Pose2d& pose);
