@@ -74,7 +74,7 @@ void expectNearRounded(double page, double mission, const std::string& what) {
   EXPECT_NEAR(page, mission, 1e-5 * std::max(1e-3, std::abs(mission))) << what;
 }
 
-// Each update holds the coverage samples so far, equal to the mission's.
+// Each update holds the coverage and traffic samples so far, equal to the mission's.
 void expectUpdateMatches(const json& data, const ExploreMissionResult& result, std::size_t samples,
                          const std::string& where) {
   const json* fleet = seriesOf(data, "coverage", "fleet-grid");
@@ -93,6 +93,14 @@ void expectUpdateMatches(const json& data, const ExploreMissionResult& result, s
     if (samples)
       expectNearRounded((*robot)["values"][samples - 1], result.robots[i].samples[samples - 1].grid,
                         where + " robot " + std::to_string(i));
+    // Its HOBOSnet traffic so far, in MB.
+    const json* sent = seriesOf(data, "traffic", "robot-" + std::to_string(i) + "-sent");
+    ASSERT_TRUE(sent) << where;
+    ASSERT_EQ((*sent)["values"].size(), samples) << where;
+    if (samples)
+      expectNearRounded((*sent)["values"][samples - 1],
+                        double(result.robots[i].samples[samples - 1].bytes_sent) / 1e6,
+                        where + " robot " + std::to_string(i) + " sent");
   }
 }
 

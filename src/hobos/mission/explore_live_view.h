@@ -2,9 +2,10 @@
 // `hobos explore --serve`: the exploration's report page, live. A ReportServer serves a live
 // page (ReportPage::live) as the output folder's report.html; at each coverage sample (the
 // mission's ExploreObserver) the data so far goes to every page connected: simulated time,
-// the fleet's coverage and each robot's, the true and estimated trajectories. The map,
-// planned views, traffic and metrics come with the final update, once the mission has written
-// its outputs; from then on the server serves the folder's report.html.
+// the fleet's coverage and each robot's, each robot's HOBOSnet traffic and bandwidth, the true
+// and estimated trajectories. The map, planned views and metrics come with the final update,
+// once the mission has written its outputs; from then on the server serves the folder's
+// report.html.
 //
 // The mission's thread only copies the data so far into a page (exploreReportPage without the
 // map); the server's thread makes it into JSON and sends it, skipping updates for a client

@@ -71,7 +71,7 @@ ReportPage exploreReportPage(const ExploreMissionResult& result, const nlohmann:
       received.push_back(double(s.bytes_received));
     }
     coverage.series.push_back(std::move(grid));
-    if (!run.network) continue;
+    if (result.radio == RadioMode::kInProcess) continue;  // no HOBOSnet: no traffic
     const auto megabytes = [](std::vector<double> bytes) {
       for (double& b : bytes) b /= 1e6;
       return bytes;
