@@ -1,7 +1,8 @@
 // HOBOS report page: reads the mission's data (script#report-data, written by
 // src/hobos/mission/report_page.cpp), makes modules of the three.js embedded in the page, and
 // builds the header, the 3-D view, the plots and the metrics table. What tests read back:
-//   <body data-status="ready" data-view-pixels="N" data-view-pixels-total="M">
+//   <body data-status="ready" data-view-pixels="N" data-view-pixels-total="M"
+//         data-layer-pixels='{"layer name": N, ...}'> (what each layer draws alone);
 //   svg.plot[data-plot] with data-x-min/-x-max/-y-min/-y-max (the axes' ranges) and
 //     data-left/-top/-width/-height (the plot area), one polyline[data-series] per series;
 //   td[data-key="path.in[0].metrics"] holding each metric as shown.
@@ -457,19 +458,34 @@ function buildView({ THREE, OrbitControls }) {
     render();
 
     // What the first frame drew: the pixels that are not the background, read as the page
-    // shows them (through a 2-D canvas, which does not stall WebGL as its readPixels does).
+    // shows them (through a 2-D canvas, which does not stall WebGL as its readPixels does);
+    // then what each layer draws alone, the others hidden for one frame.
     const w = renderer.domElement.width, h = renderer.domElement.height;
     const probe = element('canvas', { width: w, height: h });
     const context = probe.getContext('2d', { willReadFrequently: true });
-    context.drawImage(renderer.domElement, 0, 0);
-    const pixels = context.getImageData(0, 0, w, h).data;
-    let drawn = 0;
-    for (let i = 0; i < pixels.length; i += 4) {
-      if (Math.abs(pixels[i] - BACKGROUND[0]) > 8 || Math.abs(pixels[i + 1] - BACKGROUND[1]) > 8 ||
-          Math.abs(pixels[i + 2] - BACKGROUND[2]) > 8) ++drawn;
-    }
-    document.body.dataset.viewPixels = String(drawn);
+    const drawnPixels = () => {
+      context.clearRect(0, 0, w, h);
+      context.drawImage(renderer.domElement, 0, 0);
+      const pixels = context.getImageData(0, 0, w, h).data;
+      let drawn = 0;
+      for (let i = 0; i < pixels.length; i += 4) {
+        if (Math.abs(pixels[i] - BACKGROUND[0]) > 8 || Math.abs(pixels[i + 1] - BACKGROUND[1]) > 8 ||
+            Math.abs(pixels[i + 2] - BACKGROUND[2]) > 8) ++drawn;
+      }
+      return drawn;
+    };
+    document.body.dataset.viewPixels = String(drawnPixels());
     document.body.dataset.viewPixelsTotal = String(w * h);
+    const shown = groups.map((g) => g.visible);
+    const alone = {};
+    for (const [name, group] of layers) {
+      for (const g of groups) g.visible = g === group;
+      render();
+      alone[name] = drawnPixels();
+    }
+    groups.forEach((g, k) => { g.visible = shown[k]; });
+    render();
+    document.body.dataset.layerPixels = JSON.stringify(alone);
   };
   redraw();
   return { redraw };

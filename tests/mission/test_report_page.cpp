@@ -82,6 +82,13 @@ TEST(ReportPage, ExploreReportOpensInChromiumWithTheMissionsNumbers) {
   std::snprintf(frontier_note, sizeof(frontier_note), "frontier (the fleet's grid): %zu cells of ",
                 result.frontier_world.size());
   EXPECT_NE(unescapeHtml(built).find(frontier_note), std::string::npos) << frontier_note;
+  // Every layer draws on its own, the frontier among them.
+  const nlohmann::json alone = nlohmann::json::parse(unescapeHtml(body["data-layer-pixels"]));
+  std::printf("  each layer alone: %s\n", alone.dump().c_str());
+  ASSERT_TRUE(alone.contains("frontier (the fleet's grid)")) << alone.dump();
+  for (const auto& [layer, pixels] : alone.items())
+    EXPECT_GT(pixels.get<double>(), 0.0) << layer << " draws nothing";
+  EXPECT_GT(alone.size(), 4u);  // the map, trajectories, planned views, the frontier
 
   // Coverage: the fleet's and each robot's curves end at metrics.json's values.
   const DrawnPlot coverage = drawnPlot(built, "coverage");
