@@ -148,21 +148,32 @@ MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
   return out;
 }
 
+std::vector<std::size_t> nearestInTime(const std::vector<StampedPose>& reference,
+                                       const std::vector<StampedPose>& poses) {
+  std::vector<std::size_t> nearest;
+  if (reference.empty()) return nearest;
+  std::size_t j = 0;
+  for (const StampedPose& p : poses) {
+    while (j + 1 < reference.size() &&
+           std::abs(reference[j + 1].time_s - p.time_s) <= std::abs(reference[j].time_s - p.time_s))
+      ++j;
+    nearest.push_back(j);
+  }
+  return nearest;
+}
+
 TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
                                 const std::vector<StampedPose>& estimate) {
   TrajectoryError out;
   if (truth.empty() || estimate.empty()) return out;
-  // Each estimated pose against the true pose nearest in time (both ordered by time).
+  const std::vector<std::size_t> nearest = nearestInTime(truth, estimate);
   double sum2 = 0.0, error = 0.0;
-  std::size_t j = 0;
-  for (const StampedPose& e : estimate) {
-    while (j + 1 < truth.size() &&
-           std::abs(truth[j + 1].time_s - e.time_s) <= std::abs(truth[j].time_s - e.time_s))
-      ++j;
-    error = (truth[j].T_world_robot.translation() - e.T_world_robot.translation()).norm();
+  for (std::size_t k = 0; k < estimate.size(); ++k) {
+    error = (truth[nearest[k]].T_world_robot.translation() -
+             estimate[k].T_world_robot.translation()).norm();
     sum2 += error * error;
   }
-  for (std::size_t i = 1; i <= j; ++i)
+  for (std::size_t i = 1; i <= nearest.back(); ++i)
     out.length_m +=
         (truth[i].T_world_robot.translation() - truth[i - 1].T_world_robot.translation()).norm();
   out.rmse_m = std::sqrt(sum2 / double(estimate.size()));

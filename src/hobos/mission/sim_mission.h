@@ -146,6 +146,10 @@ using MissionProgress = std::function<void(double sim_time_s, double route_done_
 [[nodiscard]] MapAccuracy mapAccuracy(const TriangleMesh& mesh, const sim::WorldMesh& world,
                                       const std::vector<Vec3d>& seen_surface_world,
                                       double threshold_m);
+// For each pose of `poses`, the index of the pose of `reference` nearest to it in time (both
+// ordered by time; empty when the reference is).
+[[nodiscard]] std::vector<std::size_t> nearestInTime(const std::vector<StampedPose>& reference,
+                                                     const std::vector<StampedPose>& poses);
 // Each estimated pose against the true pose nearest in time.
 [[nodiscard]] TrajectoryError trajectoryError(const std::vector<StampedPose>& truth,
                                               const std::vector<StampedPose>& estimate);

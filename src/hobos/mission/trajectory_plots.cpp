@@ -28,15 +28,11 @@ ReportSeries thinned(ReportSeries s, std::size_t max_points) {
 ReportSeries distanceOverTime(const std::vector<StampedPose>& reference,
                               const std::vector<StampedPose>& trajectory, std::size_t max_points) {
   ReportSeries s;
-  if (reference.empty()) return s;
-  std::size_t j = 0;
-  for (const StampedPose& p : trajectory) {
-    while (j + 1 < reference.size() &&
-           std::abs(reference[j + 1].time_s - p.time_s) <= std::abs(reference[j].time_s - p.time_s))
-      ++j;
-    s.time_s.push_back(p.time_s);
-    s.values.push_back(
-        (reference[j].T_world_robot.translation() - p.T_world_robot.translation()).norm());
+  const std::vector<std::size_t> nearest = nearestInTime(reference, trajectory);
+  for (std::size_t k = 0; k < nearest.size(); ++k) {
+    s.time_s.push_back(trajectory[k].time_s);
+    s.values.push_back((reference[nearest[k]].T_world_robot.translation() -
+                        trajectory[k].T_world_robot.translation()).norm());
   }
   return thinned(std::move(s), max_points);
 }

@@ -14,7 +14,7 @@
 namespace hobos::mission {
 
 // |p - p_reference| at each pose of `trajectory`, against the pose of `reference` nearest in
-// time (as trajectoryError matches them: against the truth, the last value is its
+// time (nearestInTime, as trajectoryError matches them: against the truth, the last value is its
 // final_error_m). The position error is (truth, estimate); the alignment corrections are
 // (estimated, corrected).
 [[nodiscard]] ReportSeries distanceOverTime(const std::vector<StampedPose>& reference,
