@@ -667,10 +667,14 @@ int runScavenge(const ScavengeOptions& o) {
       });
   hunt.finish(result.end_reason);
   if (config.deployment_mode == mission::DeploymentMode::kDistributed)
-    std::printf("distributed deployment: %s after %.1f s, %llu frames, %llu bytes\n",
-                result.deployment_agreed ? "agreed" : "NOT agreed", result.deployment_time_s,
-                static_cast<unsigned long long>(result.deployment_frames),
-                static_cast<unsigned long long>(result.deployment_bytes));
+    std::printf(
+        "distributed deployment: %s after %.1f s, %llu frames, %llu bytes, %lld piece "
+        "transfers (%lld squares)\n",
+        result.deployment_agreed ? "agreed" : "NOT agreed", result.deployment_time_s,
+        static_cast<unsigned long long>(result.deployment_frames),
+        static_cast<unsigned long long>(result.deployment_bytes),
+        static_cast<long long>(result.deployment_piece_transfers),
+        static_cast<long long>(result.deployment_squares_carried));
   mission::writeScavengeOutputs(o.out, result, config);
   for (const mission::ObjectReport& obj : result.objects)
     if (obj.found)

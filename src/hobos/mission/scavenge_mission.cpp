@@ -341,6 +341,10 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     result.deployment_frames = dd.frames_sent;
     result.deployment_bytes = dd.bytes_sent;
     result.deployment_agreed = dd.agreed;
+    for (const deploy::DistributedPottsStats& s : dd.robots) {
+      result.deployment_piece_transfers += s.piece_transfers;
+      result.deployment_squares_carried += s.squares_carried;
+    }
   } else {
     d = deploy::deployAgents(plan, config.robots, deployment);
   }

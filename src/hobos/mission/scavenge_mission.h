@@ -143,6 +143,8 @@ struct ScavengeMissionResult {
   // frames and bytes their radios sent, and whether they agreed (else: the fleet's partition).
   double deployment_time_s = 0.0;
   std::uint64_t deployment_frames = 0, deployment_bytes = 0;
+  // Distributed: the piece transfers the robots' offers made, and the squares they carried.
+  std::int64_t deployment_piece_transfers = 0, deployment_squares_carried = 0;
   bool deployment_agreed = true;
   double plan_origin_x_m = 0.0, plan_origin_y_m = 0.0;
   int people = 0;
