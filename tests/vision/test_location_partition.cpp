@@ -142,6 +142,30 @@ TEST(ViewMapTest, BuildsLocationsFromConsecutiveMatches) {
   EXPECT_EQ(linked.locationOfView(), map.locationOfView());
 }
 
+TEST(ViewMapTest, LocationsWithViewsRecordedNearEachOtherCanBeLinked) {
+  // View 11 (location 2) recorded back near the start: 0.45 m from view 1, 0.5 m from view 0
+  // (location 0). View 10 has no recorded pose.
+  std::vector<MapView> views = syntheticRun();
+  views[11].T_world_camera->translation() = Vec3d(0.3, 0.4, 0.0);
+  views[10].T_world_camera.reset();
+  ViewMapConfig near;
+  near.link_views_within_m = 0.46;
+  const ViewMap linked = ViewMap::build(views, near);
+  EXPECT_TRUE(linked.graph().areNeighbours(0, 2));
+  EXPECT_EQ(linked.graph().neighbours(1), (std::vector<int>{0, 2}));  // as in the chain
+  near.link_views_within_m = 0.44;
+  EXPECT_FALSE(ViewMap::build(views, near).graph().areNeighbours(0, 2));
+  // Near enough, but looking the other way.
+  near.link_views_within_m = 0.46;
+  near.link_views_within_rad = M_PI / 4;
+  views[11].T_world_camera->linear() = Eigen::AngleAxisd(M_PI, Vec3d::UnitY()).toRotationMatrix();
+  EXPECT_FALSE(ViewMap::build(views, near).graph().areNeighbours(0, 2));
+  near.link_views_within_rad = M_PI;
+  EXPECT_TRUE(ViewMap::build(views, near).graph().areNeighbours(0, 2));
+  near.link_views_within_m = -1.0;
+  EXPECT_THROW((void)ViewMap::build(views, near), InputError);
+}
+
 TEST(ViewMapTest, EmptyMapsAndViewsWithoutKeypointsAreRefused) {
   EXPECT_THROW((void)ViewMap::build({}), InputError);
   std::vector<MapView> views = syntheticRun();

@@ -7,6 +7,10 @@
 namespace hobos::vision {
 
 bool ViewMapConfig::isValid(std::string* error) const {
+  if (!(link_views_within_m >= 0.0) || !(link_views_within_rad >= 0.0)) {
+    if (error != nullptr) *error = "view map: link_views_within_m and _rad must be >= 0";
+    return false;
+  }
   return match.isValid(error) && partition.isValid(error);
 }
 
@@ -73,6 +77,20 @@ ViewMap ViewMap::build(std::vector<MapView> views, const ViewMapConfig& config) 
           if (overlap) break;
         }
         if (overlap) map.graph_.link(a, b);
+      }
+  }
+  if (config.link_views_within_m > 0.0) {
+    const double most2 = config.link_views_within_m * config.link_views_within_m;
+    const double least_cos = std::cos(std::min(config.link_views_within_rad, M_PI));
+    for (int a = 0; a < map.viewCount(); ++a)
+      for (int b = a + 1; b < map.viewCount(); ++b) {
+        const auto& pa = map.view(a).T_world_camera;
+        const auto& pb = map.view(b).T_world_camera;
+        const int la = map.locationOf(a), lb = map.locationOf(b);
+        if (!pa || !pb || la == lb || map.graph_.areNeighbours(la, lb)) continue;
+        if ((pa->translation() - pb->translation()).squaredNorm() <= most2 &&
+            pa->linear().col(2).dot(pb->linear().col(2)) >= least_cos)
+          map.graph_.link(la, lb);
       }
   }
   return map;

@@ -6,7 +6,10 @@
 // Neighbours: locations consecutive in the run. Optionally (not in the paper) also two
 // locations of which some view of one matches some view of the other by the same rule that
 // keeps consecutive views together: the robot saw the same place twice, or the places overlap,
-// so it can move from one to the other as it can between consecutive locations.
+// so it can move from one to the other as it can between consecutive locations. Or (not in
+// the paper either) two locations with views recorded near each other: a run that passes a
+// place twice, or its look-around at a stop, leaves locations that are steps apart in space
+// but far apart in the run, and the robot may go from one to the other in a step.
 
 #include <cstddef>
 #include <optional>
@@ -32,6 +35,11 @@ struct ViewMapConfig {
   // Link non-consecutive locations whose views match (see above). Matches every pair of views
   // in different, non-consecutive locations: quadratic in the views.
   bool link_overlapping_locations = false;
+  // Link locations with views whose recorded camera positions are at most link_views_within_m
+  // apart and whose optical axes make at most link_views_within_rad (0 m: not; views without a
+  // recorded pose are left out). Quadratic in the views, but no matching.
+  double link_views_within_m = 0.0;
+  double link_views_within_rad = M_PI;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
