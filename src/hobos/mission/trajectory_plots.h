@@ -14,8 +14,8 @@
 namespace hobos::mission {
 
 // |p - p_reference| at each pose of `trajectory`, against the pose of `reference` nearest in
-// time (nearestInTime, as trajectoryError matches them: against the truth, the last value is its
-// final_error_m). The position error is (truth, estimate); the alignment corrections are
+// time (nearestInTime, as trajectoryError matches them: against the truth, the last value is
+// its final_error_m). The position error is (truth, estimate); the alignment corrections are
 // (estimated, corrected).
 [[nodiscard]] ReportSeries distanceOverTime(const std::vector<StampedPose>& reference,
                                             const std::vector<StampedPose>& trajectory,
