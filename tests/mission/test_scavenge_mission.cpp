@@ -85,7 +85,6 @@ TEST(ScavengeMission, RobotsThatDivideThePlanThemselvesFindBothObjectsByOdometry
   EXPECT_GT(r.deployment_time_s, 0.0);
   EXPECT_GT(r.deployment_frames, 0u);
   EXPECT_GE(r.deployment_squares_carried, r.deployment_piece_transfers);  // one or more each
-  EXPECT_GE(r.deployment_piece_transfers, 0);
   EXPECT_TRUE(r.deployment.contiguous);
   const int squares = r.floor_plan.freeCount();
   EXPECT_DOUBLE_EQ(r.deployment.imbalance, double((squares + 1) / 2) / double(squares / 2));
