@@ -100,3 +100,9 @@ hobos_warnings(deploy_bench)
 add_executable(vision_bench vision_bench.cpp)
 target_link_libraries(vision_bench PRIVATE hobos::vision hobos::io hobos::sim CLI11::CLI11)
 hobos_warnings(vision_bench)
+
+# isa_reproducibility: how far the ray caster and SIFT depend on the CPU's instruction set.
+add_executable(isa_reproducibility isa_reproducibility.cpp)
+target_link_libraries(isa_reproducibility PRIVATE hobos::sim hobos::vision embree ${OpenCV_LIBS}
+                                                  CLI11::CLI11)
+hobos_warnings(isa_reproducibility)
