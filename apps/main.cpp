@@ -570,6 +570,30 @@ int runView(const ViewOptions& o) {
   return 0;
 }
 
+// Which locations of a view map the HMM takes for neighbours besides consecutive ones
+// (vision::ViewMapConfig::link_views_within_m / _rad).
+struct ViewLinkOptions {
+  double within_m = 0.0;
+  double within_deg = 180.0;
+
+  void apply(vision::ViewMapConfig& c) const {
+    c.link_views_within_m = within_m;
+    c.link_views_within_rad = within_deg * M_PI / 180.0;
+  }
+};
+
+void addViewLinkOptions(CLI::App& cmd, ViewLinkOptions& o) {
+  cmd.add_option("--link-views-within", o.within_m,
+                 "vision: locations also neighbour in the HMM when views of theirs were "
+                 "recorded this close, metres (0: only consecutive locations, as the paper)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--link-views-angle", o.within_deg,
+                 "... and their optical axes within this angle, degrees")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+}
+
 struct ScavengeOptions {
   std::string world = "office";
   std::uint64_t world_seed = 1;
@@ -581,6 +605,7 @@ struct ScavengeOptions {
   std::string localization = "vision";
   fs::path floor_plan;
   std::string deploy = "centralized";
+  ViewLinkOptions view_links;
   fs::path out = "hobos-scavenge";
 };
 
@@ -622,6 +647,7 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
                   "(the robots over HOBOSnet before they start)")
       ->check(CLI::IsMember({"centralized", "distributed"}))
       ->capture_default_str();
+  addViewLinkOptions(*cmd, o.view_links);
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -642,6 +668,7 @@ int runScavenge(const ScavengeOptions& o) {
                                                      : mission::ScavengeLocalization::kVision;
   config.deployment_mode = o.deploy == "distributed" ? mission::DeploymentMode::kDistributed
                                                      : mission::DeploymentMode::kCentralized;
+  o.view_links.apply(config.first_run.view_map);
   std::printf(
       "world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s localization, %s "
       "deployment\n",
@@ -933,6 +960,7 @@ struct BenchScavengeOptions {
   int people = 6;
   std::string localization = "vision";
   double max_time_s = 1800.0;
+  ViewLinkOptions view_links;
   fs::path out = "hobos-bench-scavenge";
 };
 
@@ -960,6 +988,7 @@ void addBenchScavengeCommand(CLI::App& bench, BenchScavengeOptions& o) {
   cmd->add_option("--max-time", o.max_time_s, "Time limit of a mission, simulated seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  addViewLinkOptions(*cmd, o.view_links);
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -971,6 +1000,7 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
   config.mission.people = o.people;
   config.mission.max_time_s = o.max_time_s;
   config.mission.first_run.max_time_s = o.max_time_s;
+  o.view_links.apply(config.mission.first_run.view_map);
   config.mission.localization = o.localization == "odometry"
                                     ? mission::ScavengeLocalization::kOdometry
                                     : mission::ScavengeLocalization::kVision;

@@ -1,6 +1,6 @@
-// `hobos scavenge --floor-plan` on bad input: a missing file, malformed YAML, a broken image and
-// a plan that does not cover the robots' starts each end the program with a non-zero status
-// and a message naming the file, never a crash.
+// `hobos scavenge` on bad input: a missing floor plan, malformed YAML, a broken image, a plan
+// that does not cover the robots' starts and view links out of range each end the program
+// with a non-zero status and a message naming the file or the flag, never a crash.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -77,6 +77,14 @@ TEST(ScavengeCli, BadFloorPlansAreNamedAndRefused) {
   expectRefused("--robots 2 --floor-plan " + (dir.path() / "far.yaml").string() + out,
                 "does not cover");
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "metrics.json"));
+}
+
+TEST(ScavengeCli, ViewLinksOutOfRangeAreNamedAndRefused) {
+  const test::TempFolder dir("hobos_scavenge_cli_links");
+  const std::string out = " --out " + (dir.path() / "out").string();
+  expectRefused("--link-views-within -1" + out, "--link-views-within");
+  expectRefused("--link-views-within 1 --link-views-angle 200" + out, "--link-views-angle");
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
 
 }  // namespace
