@@ -90,6 +90,28 @@ TEST(FeatureMatchingTest, RatioTestAgreesWithBruteForce) {
   EXPECT_LT(matchFeatures(query, train).size(), matchFeatures(query, train, loose).size());
 }
 
+// FLANN's trees are randomized by OpenCV's per-thread generator: a forest must not depend on
+// what drew from it before (the mission's robots share a thread pool), and must put it back.
+TEST(FeatureMatchingTest, FlannForestsAreTheSameWhateverRanBeforeOnTheThread) {
+  std::mt19937_64 rng(3);
+  const ImageFeatures train = randomFeatures(2000, rng), query = randomFeatures(300, rng);
+  MatchConfig config;
+  config.matcher = MatcherKind::kFlann;
+  config.max_distance_ratio = 1.0;  // every nearest neighbour found
+  const std::vector<FeatureMatch> first = FeatureMatcher(train, config).match(query);
+  for (int i = 0; i < 1000; ++i) cv::theRNG().next();  // something else drew from it
+  const std::uint64_t state = cv::theRNG().state;
+  const std::vector<FeatureMatch> second = FeatureMatcher(train, config).match(query);
+  EXPECT_EQ(cv::theRNG().state, state);
+  ASSERT_EQ(first.size(), second.size());
+  ASSERT_GT(first.size(), 250u);
+  int differ = 0;
+  for (std::size_t i = 0; i < first.size(); ++i)
+    differ += first[i].query_index != second[i].query_index ||
+              first[i].train_index != second[i].train_index;
+  EXPECT_EQ(differ, 0);
+}
+
 TEST(FeatureMatchingTest, NoRatioWithoutTwoCandidates) {
   std::mt19937_64 rng(4);
   const ImageFeatures one = randomFeatures(1, rng), many = randomFeatures(10, rng);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "hobos/core/error.h"
@@ -64,6 +65,24 @@ TEST(ViewMapIndexTest, AgreesWithMatchingEveryView) {
   EXPECT_LT(difference_total / brute_total, 0.08) << difference_total << " / " << brute_total;
   EXPECT_GE(best_view_agrees, queries - 1);
   EXPECT_GE(best_location_agrees, queries - 1);
+}
+
+// The forest's trees come from OpenCV's per-thread generator: an index built again, after
+// something else drew from it, matches the same (a hunt repeats on one machine).
+TEST(ViewMapIndexTest, AnIndexBuiltAgainMatchesTheSame) {
+  const sim::World world = test::twoRooms({}, /*pillar=*/false);
+  const sim::RayCaster caster(world.mesh);
+  std::vector<MapView> views;
+  for (double x = 1.0; x <= 11.0; x += 1.0) views.push_back({viewAt(caster, x, 2.5, 0.0), {}});
+  const ViewMap map = ViewMap::build(std::move(views));
+  const ImageFeatures query = viewAt(caster, 4.3, 2.2, 0.1);
+  ViewMapIndexConfig config;
+  config.checks = 8;  // few checks: the approximate search depends on the trees
+  const ViewMapCorrespondences first = ViewMapIndex(map, config).match(query);
+  for (int i = 0; i < 1000; ++i) cv::theRNG().next();
+  const ViewMapCorrespondences second = ViewMapIndex(map, config).match(query);
+  EXPECT_GT(first.view_matches[std::size_t(first.best_view)], 20);
+  EXPECT_EQ(first.view_matches, second.view_matches);
 }
 
 TEST(ViewMapIndexTest, AnEmptyQueryMatchesNothingAndBadConfigsAreRefused) {

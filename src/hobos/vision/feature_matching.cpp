@@ -7,6 +7,7 @@
 #include <opencv2/flann.hpp>
 
 #include "hobos/core/error.h"
+#include "hobos/vision/flann_seed.h"
 
 namespace hobos::vision {
 namespace {
@@ -37,6 +38,7 @@ FeatureMatcher::FeatureMatcher(const ImageFeatures& train, const MatchConfig& co
   if (!config.isValid(&error)) throw InputError(error);
   if (config.matcher == MatcherKind::kFlann && train.size() >= 2) {
     forest_ = std::make_unique<Forest>();
+    const FlannSeed seed;
     forest_->index.build(descriptorMat(train), cv::flann::KDTreeIndexParams(4),
                          cvflann::FLANN_DIST_L2);
   }

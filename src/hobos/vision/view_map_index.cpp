@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hobos/core/error.h"
+#include "hobos/vision/flann_seed.h"
 
 namespace hobos::vision {
 
@@ -42,9 +43,11 @@ ViewMapIndex::ViewMapIndex(const ViewMap& map, const ViewMapIndexConfig& config)
     row += int(f.size());
     forest_->view_of_row.insert(forest_->view_of_row.end(), f.size(), v);
   }
-  if (rows >= 2)
+  if (rows >= 2) {
+    const FlannSeed seed;
     forest_->index.build(forest_->descriptors, cv::flann::KDTreeIndexParams(config.trees),
                          cvflann::FLANN_DIST_L2);
+  }
 }
 
 ViewMapIndex::~ViewMapIndex() = default;
