@@ -91,7 +91,7 @@ TEST(FeatureMatchingTest, RatioTestAgreesWithBruteForce) {
 }
 
 // FLANN's trees are randomized by OpenCV's per-thread generator: a forest must not depend on
-// what drew from it before (the mission's robots share a thread pool), and must put it back.
+// what drew from it before on the thread, and must put it back.
 TEST(FeatureMatchingTest, FlannForestsAreTheSameWhateverRanBeforeOnTheThread) {
   std::mt19937_64 rng(3);
   const ImageFeatures train = randomFeatures(2000, rng), query = randomFeatures(300, rng);

@@ -68,7 +68,7 @@ TEST(ViewMapIndexTest, AgreesWithMatchingEveryView) {
 }
 
 // The forest's trees come from OpenCV's per-thread generator: an index built again, after
-// something else drew from it, matches the same (a hunt repeats on one machine).
+// something else drew from it, matches the same (a hunt does not depend on what ran before).
 TEST(ViewMapIndexTest, AnIndexBuiltAgainMatchesTheSame) {
   const sim::World world = test::twoRooms({}, /*pillar=*/false);
   const sim::RayCaster caster(world.mesh);
