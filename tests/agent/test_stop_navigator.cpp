@@ -164,8 +164,17 @@ TEST(StopNavigator, WedgedBetweenAContactInFrontAndOneBehindItTurnsAndLeavesSide
     EXPECT_LT(motion.dot(sim::toTransform(wedged, 0.0).linear() * c), 0.0);
 }
 
+// What the infrared sees marks the plan, grown by the robot's radius, and the path round the
+// marks may first turn the robot on the spot. A small robot's path stays ahead: it drives on,
+// and halts.
+StopNavigatorConfig smallRobot() {
+  StopNavigatorConfig config;
+  config.robot_radius_m = 0.1;
+  return config;
+}
+
 TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {
-  StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
+  StopNavigator navigator(roomPlan(), {{6.5, 2.0}}, smallRobot());
   const auto pair = sim::hobosInfraredPair();
   auto readings = [&](double left_m, double right_m) {
     return std::vector<RangeReading>{{pair[0].T_robot_sensor, left_m},
@@ -187,29 +196,59 @@ TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {
 }
 
 TEST(StopNavigator, ClearOfWhatHaltedItItStepsStraightOnButNeverIntoWhatThePlanBlocks) {
-  // The room's west wall, grown by the robot's radius, blocks x < 0.4 m for the robot's centre.
+  // The room's west wall, grown by the small robot's radius, blocks x < 0.2 m for its centre.
   const auto pair = sim::hobosInfraredPair();
   const std::vector<RangeReading> close{{pair[0].T_robot_sensor, 0.20},
                                         {pair[1].T_robot_sensor, 0.22}};
   const std::vector<RangeReading> clear{{pair[0].T_robot_sensor, std::nullopt},
                                         {pair[1].T_robot_sensor, std::nullopt}};
-  const auto after_halt = [&](const sim::Pose2d& pose) {
-    StopNavigator navigator(roomPlan(), {{6.5, 2.0}});
-    (void)navigator.step(0.0, pose, close);
+  const StopNavigatorConfig config = smallRobot();
+  // Driving on to `stop`: halted (turning away at the look-round rate), then clear.
+  const auto after_halt = [&](const sim::Pose2d& pose, const Eigen::Vector2d& stop) {
+    StopNavigator navigator(roomPlan(), {stop}, config);
+    const sim::Velocity halted = navigator.step(0.0, pose, close);
+    EXPECT_EQ(halted.v_mps, 0.0);
+    EXPECT_EQ(std::abs(halted.w_rps), config.look_turn_rate_rps);
     return navigator.step(0.05, pose, clear);
   };
-  const double straight_on = StopNavigatorConfig{}.ir_escape_mps;
+  const double straight_on = config.ir_escape_mps;
   // On free floor, facing free floor: the step straight on.
-  EXPECT_EQ(after_halt({2.0, 2.0, M_PI}).v_mps, straight_on);
-  // Facing the wall, 0.3 m on would be in the grown wall: it follows its path instead (which
-  // first turns it round, on the spot).
-  const sim::Velocity at_wall = after_halt({0.6, 2.0, M_PI});
-  EXPECT_EQ(at_wall.v_mps, 0.0);
-  EXPECT_NE(at_wall.w_rps, 0.0);
+  EXPECT_EQ(after_halt({2.0, 2.0, M_PI}, {0.8, 2.0}).v_mps, straight_on);
+  // Facing the wall askew, its stop north along it: 0.3 m on would be in the grown wall, so it
+  // follows its path instead.
+  EXPECT_NE(after_halt({0.35, 2.0, 2.4}, {0.35, 3.5}).w_rps, 0.0);
   // Already in the grown wall and facing out: straight on, off what the plan blocks.
-  EXPECT_EQ(after_halt({0.35, 2.0, 0.0}).v_mps, straight_on);
+  EXPECT_EQ(after_halt({0.15, 2.0, 0.0}, {6.5, 2.0}).v_mps, straight_on);
   // In it and facing further in: the path.
-  EXPECT_EQ(after_halt({0.35, 2.0, M_PI}).v_mps, 0.0);
+  EXPECT_NE(after_halt({0.15, 2.0, 2.4}, {0.35, 3.5}).w_rps, 0.0);
+}
+
+TEST(StopNavigator, TurningOnTheSpotToItsPathWhatItSweepsPastDoesNotHaltIt) {
+  // Beside a desk leg, the turn on the spot to its path sweeps a sensor past the leg. Halting
+  // and turning back from it whenever it came within ir_halt_m, the robot turned to and fro
+  // there until the stop was skipped (and the next, from the same spot). Here a leg (5 cm
+  // square, on the plan) stands beside a robot facing every way, its stops east, then north.
+  const double leg_m = 0.05;
+  int skipped = 0, bumps = 0, drives = 0;
+  for (const double d : {0.35, 0.45})
+    for (double a = -M_PI; a < M_PI; a += 0.6)
+      for (double yaw = -M_PI; yaw < M_PI; yaw += 0.9) {
+        Scene scene{.start = {2.0, 2.0, yaw}};
+        const Eigen::Vector2d leg(2.0 + d * std::cos(yaw + a), 2.0 + d * std::sin(yaw + a));
+        scene.extra = sim::boxMesh(Vec3d(leg.x() - leg_m / 2, leg.y() - leg_m / 2, 0),
+                                   Vec3d(leg.x() + leg_m / 2, leg.y() + leg_m / 2, 0.72), "leg",
+                                   false);
+        scene.plan.set(*scene.plan.cellAt(leg.x(), leg.y()), plan::CellState::kOccupied);
+        const DriveResult run = drive({{6.5, 2.0}, {2.0, 3.5}}, scene);
+        skipped += int(run.skipped);
+        bumps += int(run.bumps);
+        ++drives;
+      }
+  std::printf("  %d drives: %d stops skipped, %d bumps\n", drives, skipped, bumps);
+  EXPECT_EQ(skipped, 0);  // 7 before
+  // A leg 7 cm ahead of the footprint, between the two beams, is the bumper's to find (it was
+  // before, too: 3 bumps).
+  EXPECT_LE(bumps, 1);
 }
 
 TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAreRefused) {

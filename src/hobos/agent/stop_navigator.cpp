@@ -294,11 +294,13 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   for (const RangeReading& r : readings)
     if (r.range_m && *r.range_m < config_.ir_halt_m && (!nearest || *r.range_m < *nearest->range_m))
       nearest = &r;
-  if (nearest) {
+  const auto halt = [&]() -> sim::Velocity {
     if (halt_turn_sign_ == 0)
       halt_turn_sign_ = nearest->T_robot_sensor.translation().y() >= 0.0 ? -1 : 1;
+    escaping_until_s_ = -1e300;
     return {0.0, halt_turn_sign_ * config_.look_turn_rate_rps};
-  }
+  };
+  if (nearest && halt_turn_sign_ != 0) return halt();
   // Clear again: a short step straight on before the path is followed again. Turned back to
   // a path that passes the obstacle closer than ir_halt_m, the robot met it again at once and
   // turned to and fro on the spot.
@@ -307,7 +309,10 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     if (planAllowsStraightOn(pose, config_.ir_escape_m))
       escaping_until_s_ = time_s + config_.ir_escape_m / config_.ir_escape_mps;
   }
-  if (time_s < escaping_until_s_) return {config_.ir_escape_mps, 0.0};
+  if (time_s < escaping_until_s_) {
+    if (nearest) return halt();
+    return {config_.ir_escape_mps, 0.0};
+  }
   if (!planned_) {
     if (time_s - failed_at_s_ < config_.retry_after_s) return {};
     if (!planToStop(pose)) {
@@ -333,6 +338,10 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     last_yaw_rad_ = pose.yaw_rad;
     return {0.0, config_.look_turn_rate_rps};
   }
+  // Only driving on meets what is close: the footprint is round, so a turn on the spot to
+  // the path is safe. Halted on every sweep of a sensor past a desk leg, the robot turned
+  // back from it and to the path again for good.
+  if (nearest && command.velocity.v_mps > 0.0) return halt();
   return command.velocity;
 }
 
