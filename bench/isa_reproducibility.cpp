@@ -5,7 +5,8 @@
 //  - OpenCV's SIFT dispatches to its AVX2 / AVX-512 code where it can;
 //    cv::setUseOptimized(false) gives its baseline code to compare with.
 // Rays and images are those of a robot's camera turning on the spot at each start of the
-// office world. Prints how many results differ in any bit and by how much.
+// office world; the rays are cast one by one (the simulator casts packets, whose kernels
+// follow the instruction set too). Prints how many results differ in any bit and by how much.
 //
 //   build/release/bench/isa_reproducibility [--isa sse4.2] [--turns 8]
 
@@ -20,7 +21,6 @@
 #include <string>
 
 #include "hobos/sim/color_camera.h"
-#include "hobos/sim/pixel_rays.h"
 #include "hobos/sim/pose2d.h"
 #include "hobos/sim/ray_caster.h"
 #include "hobos/sim/world_generators.h"
