@@ -14,6 +14,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "hobos/net/frame_codec.h"
 #include "net/test_network.h"
@@ -69,6 +70,23 @@ struct LoopbackFleet {
     return true;
   }
 
+  // Every node shares its state with the fleet, as every robot does. The paper's discovery
+  // loop is proactive only while a node knows nobody, so a node that hears another's
+  // broadcast before its own first turn stays quiet; a message for a robot it does not know
+  // yet makes it discover on demand.
+  void shareStates() {
+    for (const auto& node : nodes)
+      node->post([](HobosNetNode& n, double now_s) {
+        return n.broadcastState({Vec3d::Zero(), now_s}, now_s);
+      });
+  }
+
+  std::string knownCounts() const {
+    std::string counts = "peers known by each node:";
+    for (const auto& node : nodes) counts += " " + std::to_string(node->node().peers().known().size());
+    return counts;
+  }
+
   asio::io_context io;
   std::vector<std::unique_ptr<AsioTransport>> nodes;
   std::vector<testing::Inbox> inboxes;
@@ -76,7 +94,8 @@ struct LoopbackFleet {
 
 TEST(AsioTransportTest, ThreeNodesOnLoopbackDiscoverEachOtherAndDeliverOnce) {
   LoopbackFleet fleet(3);
-  ASSERT_TRUE(fleet.runUntil([&] { return fleet.allConnected(); }));
+  fleet.shareStates();
+  ASSERT_TRUE(fleet.runUntil([&] { return fleet.allConnected(); })) << fleet.knownCounts();
   for (std::size_t i = 0; i < 3; ++i)
     EXPECT_EQ(fleet.nodes[i]->node().peers().known().size(), 2u) << i;
 
@@ -105,7 +124,7 @@ TEST(AsioTransportTest, ThreeNodesOnLoopbackDiscoverEachOtherAndDeliverOnce) {
 
 TEST(AsioTransportTest, AForgedDatagramIsDroppedAndCounted) {
   LoopbackFleet fleet(2);
-  ASSERT_TRUE(fleet.runUntil([&] { return fleet.allConnected(); }));
+  ASSERT_TRUE(fleet.runUntil([&] { return fleet.allConnected(); })) << fleet.knownCounts();
   asio::ip::udp::socket attacker(fleet.io, asio::ip::udp::endpoint(asio::ip::udp::v4(), 0));
   const auto forged =
       encodeFrame({9, Discovery{{"127.0.0.1", 1}}}, FleetAuthKey::fromHex(std::string(64, 'e')));

@@ -100,6 +100,25 @@ TEST(DiscoveryTest, ADestinationFoundOnDemandGetsTheMessageDirectly) {
   EXPECT_EQ(net.inbox(2).payloads.size(), 1u);
 }
 
+TEST(DiscoveryTest, TwoNodesThatHeardTheSameBroadcastFirstMeetWhenTheyShareTheirState) {
+  NetConfig config;
+  config.fleet_robots = {1, 2, 3};
+  TestNetwork net(3, config, pairs({{0, 1}, {0, 2}, {1, 2}}));
+  net.tick(0.0);  // nodes 1 and 2 hear node 0's discovery before their own first turn
+  for (std::size_t i : {1, 2}) {
+    EXPECT_EQ(net.node(i).stats().discoveries_proactive, 0u) << i;
+    EXPECT_EQ(net.node(i).peers().known().size(), 1u) << i;
+  }
+  net.run(0.25, 5.0, 0.25);  // they know a node and store nothing: they stay quiet
+  EXPECT_FALSE(net.node(1).peers().isKnown(3));
+  // Node 1 shares its state with the fleet: robot 3 is unknown, so its next discovery turn
+  // (at 6 s) broadcasts on demand.
+  net.route(1, net.node(1).broadcastState({}, 5.1), 5.1);
+  net.run(5.25, 6.0, 0.25);
+  EXPECT_EQ(net.node(1).stats().discoveries_on_demand, 1u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(net.node(i).peers().known().size(), 2u) << i;
+}
+
 TEST(DiscoveryTest, OnDemandForADestinationWhoseTtlExpired) {
   // Node 2 stays in reach (positions at every tick); node 1 is in reach only at first.
   TestNetwork net(3, NetConfig{}, anyOf({during(0, 1, 0.0, 5.0), pairs({{0, 2}})}));
