@@ -83,7 +83,8 @@ struct LoopbackFleet {
 
   std::string knownCounts() const {
     std::string counts = "peers known by each node:";
-    for (const auto& node : nodes) counts += " " + std::to_string(node->node().peers().known().size());
+    for (const auto& node : nodes)
+      counts += " " + std::to_string(node->node().peers().known().size());
     return counts;
   }
 
