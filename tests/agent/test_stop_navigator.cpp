@@ -158,7 +158,8 @@ TEST(StopNavigator, WedgedBetweenAContactInFrontAndOneBehindItTurnsAndLeavesSide
   ASSERT_NE(v.v_mps, 0.0);
   EXPECT_EQ(v.w_rps, 0.0);
   // The way it moves leads away from both contacts (as they were, in the world).
-  const Vec3d motion = std::copysign(1.0, v.v_mps) * Vec3d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad), 0.0);
+  const Vec3d motion =
+      std::copysign(1.0, v.v_mps) * Vec3d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad), 0.0);
   const sim::Pose2d wedged{3.0, 2.0, -2.41};
   for (const Vec3d& c : contacts_robot)
     EXPECT_LT(motion.dot(sim::toTransform(wedged, 0.0).linear() * c), 0.0);
@@ -223,6 +224,35 @@ TEST(StopNavigator, ClearOfWhatHaltedItItStepsStraightOnButNeverIntoWhatThePlanB
   EXPECT_NE(after_halt({0.15, 2.0, 2.4}, {0.35, 3.5}).w_rps, 0.0);
 }
 
+TEST(StopNavigator, ClearOfWhatHaltedItItNeverStepsStraightOnIntoWhatItBumped) {
+  // As at an office door: the bumper found a jamb the plan puts elsewhere (the pose had
+  // drifted), the robot backed off, and the infrared halted it. Stepping straight on, it
+  // bumped the same jamb again, and so on for minutes.
+  const auto pair = sim::hobosInfraredPair();
+  const std::vector<RangeReading> close{{pair[0].T_robot_sensor, 0.20},
+                                        {pair[1].T_robot_sensor, 0.22}};
+  const std::vector<RangeReading> clear{{pair[0].T_robot_sensor, std::nullopt},
+                                        {pair[1].T_robot_sensor, std::nullopt}};
+  const StopNavigatorConfig config = smallRobot();
+  // Bumped at `contact_robot` at (3, 2), backed off to `pose`, halted, then clear.
+  const auto after_bump_and_halt = [&](const Vec3d& contact_robot, const sim::Pose2d& pose) {
+    StopNavigator navigator(roomPlan(), {{6.5, 2.0}}, config);
+    navigator.onBump(10.0, {3.0, 2.0, 0.0}, contact_robot);
+    EXPECT_LT(navigator.step(10.05, {3.0, 2.0, 0.0}, {}).v_mps, 0.0);  // backing off
+    const double backed_s = 10.05 + config.bump_back_off_m / config.bump_back_off_mps + 0.1;
+    const sim::Velocity halted = navigator.step(backed_s, pose, close);
+    EXPECT_EQ(halted.v_mps, 0.0);
+    EXPECT_EQ(std::abs(halted.w_rps), config.look_turn_rate_rps);
+    return navigator.step(backed_s + 0.05, pose, clear);
+  };
+  const double straight_on = config.ir_escape_mps;
+  const Vec3d ahead_left(0.07, 0.07, 0.05);  // the marks: (3.0, 2.14), (3.07, 2.07), (3.14, 2.0)
+  // Facing on, 0.3 m straight on passes the jamb within a radius: the path instead.
+  EXPECT_NE(after_bump_and_halt(ahead_left, {2.85, 2.0, 0.0}).v_mps, straight_on);
+  // Beside it, 0.3 m on stays clear of it: straight on.
+  EXPECT_EQ(after_bump_and_halt(ahead_left, {2.85, 1.8, 0.0}).v_mps, straight_on);
+}
+
 TEST(StopNavigator, TurningOnTheSpotToItsPathWhatItSweepsPastDoesNotHaltIt) {
   // Beside a desk leg, the turn on the spot to its path sweeps a sensor past the leg. Halting
   // and turning back from it whenever it came within ir_halt_m, the robot turned to and fro
@@ -235,9 +265,9 @@ TEST(StopNavigator, TurningOnTheSpotToItsPathWhatItSweepsPastDoesNotHaltIt) {
       for (double yaw = -M_PI; yaw < M_PI; yaw += 0.9) {
         Scene scene{.start = {2.0, 2.0, yaw}};
         const Eigen::Vector2d leg(2.0 + d * std::cos(yaw + a), 2.0 + d * std::sin(yaw + a));
-        scene.extra = sim::boxMesh(Vec3d(leg.x() - leg_m / 2, leg.y() - leg_m / 2, 0),
-                                   Vec3d(leg.x() + leg_m / 2, leg.y() + leg_m / 2, 0.72), "leg",
-                                   false);
+        scene.extra =
+            sim::boxMesh(Vec3d(leg.x() - leg_m / 2, leg.y() - leg_m / 2, 0),
+                         Vec3d(leg.x() + leg_m / 2, leg.y() + leg_m / 2, 0.72), "leg", false);
         scene.plan.set(*scene.plan.cellAt(leg.x(), leg.y()), plan::CellState::kOccupied);
         const DriveResult run = drive({{6.5, 2.0}, {2.0, 3.5}}, scene);
         skipped += int(run.skipped);

@@ -73,15 +73,21 @@ std::optional<plan::Cell> StopNavigator::nearestFree(plan::Cell c) const {
   return std::nullopt;
 }
 
-bool StopNavigator::planAllowsStraightOn(const sim::Pose2d& pose, double distance_m) const {
+bool StopNavigator::bumpedNear(const Eigen::Vector2d& p_world) const {
+  return std::any_of(bump_marks_world_.begin(), bump_marks_world_.end(), [&](const auto& mark) {
+    return (mark.second - p_world).norm() <= config_.robot_radius_m;
+  });
+}
+
+bool StopNavigator::straightOnIsClear(const sim::Pose2d& pose, double distance_m) const {
   const double step_m = 0.5 * known_.resolution();
   const Eigen::Vector2d heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
   bool was_free = false;
   for (double s = 0.0;; s = std::min(distance_m, s + step_m)) {
     const Eigen::Vector2d p = Eigen::Vector2d(pose.x_m, pose.y_m) + s * heading;
     const auto cell = known_.cellAt(p.x(), p.y());
-    const bool free = cell && known_.traversable(*cell);
-    if (was_free && !free) return false;  // from free floor into the plan's furniture
+    const bool free = cell && known_.traversable(*cell) && !bumpedNear(p);
+    if (was_free && !free) return false;  // from free floor into furniture or a door jamb
     was_free = free;
     if (s >= distance_m) return free;
   }
@@ -162,6 +168,7 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
             T_world_robot * r.T_robot_sensor * Vec3d(*r.range_m, 0, 0), &changes);
   }
   // Marks older than the memory are forgotten: the person walked on.
+  std::erase_if(bump_marks_world_, [&](const auto& mark) { return time_s > mark.first; });
   std::vector<int> old;
   for (const auto& [index, forget_at_s] : sensed_)
     if (time_s > forget_at_s) old.push_back(index);
@@ -188,18 +195,19 @@ void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& 
   std::vector<plan::CellChange> changes;
   const double step_m = planner_->map().resolution();
   const int side = int(std::ceil(config_.robot_radius_m / step_m));
-  for (int k = -side; k <= side; ++k)
-    markHit(time_s + config_.bump_memory_s, T_world_robot * (contact_robot + k * step_m * tangent),
-            &changes);
+  for (int k = -side; k <= side; ++k) {
+    const Vec3d mark_world = T_world_robot * (contact_robot + k * step_m * tangent);
+    markHit(time_s + config_.bump_memory_s, mark_world, &changes);
+    bump_marks_world_.emplace_back(time_s + config_.bump_memory_s, mark_world.head<2>());
+  }
   repair(time_s, pose, changes);
 }
 
 // Away from the recent contacts: reversing into what was behind, or out of a wedge between a
 // contact in front and one behind, bumped at every step for ever.
 void StopNavigator::startBumpEscape(double time_s, const sim::Pose2d& pose) {
-  std::erase_if(recent_contacts_, [&](const auto& c) {
-    return time_s - c.first > config_.bump_escape_window_s;
-  });
+  std::erase_if(recent_contacts_,
+                [&](const auto& c) { return time_s - c.first > config_.bump_escape_window_s; });
   escaping_bump_ = true;
   backing_until_s_ = time_s + config_.bump_back_off_m / config_.bump_back_off_mps;
   const Vec3d axis(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad), 0.0);
@@ -306,7 +314,7 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   // turned to and fro on the spot.
   if (halt_turn_sign_ != 0) {
     halt_turn_sign_ = 0;
-    if (planAllowsStraightOn(pose, config_.ir_escape_m))
+    if (straightOnIsClear(pose, config_.ir_escape_m))
       escaping_until_s_ = time_s + config_.ir_escape_m / config_.ir_escape_mps;
   }
   if (time_s < escaping_until_s_) {

@@ -28,14 +28,14 @@ struct StopNavigatorConfig {
   double robot_radius_m = 0.25;  // blocked cells of the plan and of the sensors grow by this
   bool look_around = true;       // a full turn at each stop
   double look_turn_rate_rps = 0.8;
-  double stop_tolerance_m = 0.3;   // a stop is reached this close
-  double ir_block_m = 0.6;         // readings closer than this mark the cell they hit
-  double ir_halt_m = 0.25;         // closer than this, driving on: stop and turn away, ...
-  double ir_escape_m = 0.3;        // ... then, clear, drive this far straight on (not into
-                                   // what the plan blocks) ...
-  double ir_escape_mps = 0.15;     // ... at this speed before following the path again
-  double block_memory_s = 8.0;     // a sensed mark is forgotten after this long
-  double bump_memory_s = 60.0;     // ... and a bump's: what the sensors miss is seldom a person
+  double stop_tolerance_m = 0.3;  // a stop is reached this close
+  double ir_block_m = 0.6;        // readings closer than this mark the cell they hit
+  double ir_halt_m = 0.25;        // closer than this, driving on: stop and turn away, ...
+  double ir_escape_m = 0.3;       // ... then, clear, drive this far straight on (not into
+                                  // what the plan blocks or the bumper marked) ...
+  double ir_escape_mps = 0.15;    // ... at this speed before following the path again
+  double block_memory_s = 8.0;    // a sensed mark is forgotten after this long
+  double bump_memory_s = 60.0;    // ... and a bump's: what the sensors miss is seldom a person
   // After a bump the robot moves this far away from the contacts of the last
   // bump_escape_window_s: back (or forward) along its axis when that way makes at least
   // bump_escape_min_angle_rad with every one of them; otherwise it first turns on the spot to
@@ -87,9 +87,11 @@ class StopNavigator {
   [[nodiscard]] std::optional<plan::Cell> nearestFree(plan::Cell c) const;
   bool planToStop(const sim::Pose2d& pose);
   // Whether driving distance_m straight on keeps the robot's centre off what the floor plan
-  // (grown by the robot's radius) blocks, or brings it off: never from free cells into blocked
-  // ones, and ending on a free one.
-  [[nodiscard]] bool planAllowsStraightOn(const sim::Pose2d& pose, double distance_m) const;
+  // (grown by the robot's radius) blocks and what the bumper marked, or brings it off: never
+  // from free cells into blocked ones, and ending on a free one. The infrared's own marks do
+  // not count: they surround what it has just turned away from.
+  [[nodiscard]] bool straightOnIsClear(const sim::Pose2d& pose, double distance_m) const;
+  [[nodiscard]] bool bumpedNear(const Eigen::Vector2d& p_world) const;
   void followPlannerPath();  // the planner's path, in metres, to the tracker
   void nextStop(bool reached);
   void markReadings(double time_s, const sim::Pose2d& pose,
@@ -126,6 +128,7 @@ class StopNavigator {
   int halt_turn_sign_ = 0;  // the way it turns from what the infrared sees (0: nothing close)
   double escaping_until_s_ = -1e300;
   std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten
+  std::vector<std::pair<double, Eigen::Vector2d>> bump_marks_world_;  // (forgotten at, where)
   std::vector<Vec3d> path_;
 };
 
