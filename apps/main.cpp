@@ -508,7 +508,8 @@ int runExplore(const ExploreOptions& o) {
       [&](double sim_time_s, double coverage) {
         bar.update(
             mission::missionFractionDone(sim_time_s, o.max_time_s, coverage, o.stop_coverage),
-            coverageStatus(sim_time_s, o.max_time_s, coverage, o.stop_coverage));
+            coverageStatus(sim_time_s, o.max_time_s, coverage, o.stop_coverage),
+            mission::missionFractionDone(sim_time_s, o.max_time_s, 0.0, 0.0));
       },
       live ? live->observer() : mission::ExploreObserver{});
   bar.finish(result.end_reason);
@@ -689,7 +690,8 @@ int runScavenge(const ScavengeOptions& o) {
           first_run.finish("");
           hunt.update(mission::missionFractionDone(p.sim_time_s, config.max_time_s, p.objects_found,
                                                    p.objects),
-                      foundStatus(p, config.max_time_s));
+                      foundStatus(p, config.max_time_s),
+                      mission::missionFractionDone(p.sim_time_s, config.max_time_s, 0.0, 0.0));
         }
       });
   hunt.finish(result.end_reason);
@@ -782,7 +784,8 @@ int runSimServer(const FleetOptions& o) {
   };
   events.progress = [&](double sim_time_s, double coverage) {
     bar.update(mission::missionFractionDone(sim_time_s, max_time_s, coverage, stop),
-               coverageStatus(sim_time_s, max_time_s, coverage, stop));
+               coverageStatus(sim_time_s, max_time_s, coverage, stop),
+               mission::missionFractionDone(sim_time_s, max_time_s, 0.0, 0.0));
   };
   const mission::FleetMissionResult fleet = mission::runSimServer(world, config, events);
   bar.finish(fleet.mission.end_reason);
@@ -1028,12 +1031,15 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
         const double within = hunting ? mission::missionFractionDone(p.sim_time_s, o.max_time_s,
                                                                      p.objects_found, p.objects)
                                       : 0.0;
+        const double within_limit =
+            hunting ? mission::missionFractionDone(p.sim_time_s, o.max_time_s, 0.0, 0.0) : 0.0;
         bar.update((running + within) / missions,
                    "mission " + std::to_string(running + 1) + "/" + std::to_string(missions) +
                        " | " +
                        (hunting ? foundStatus(p, o.max_time_s)
                                 : "first runs " + std::to_string(p.first_runs_done) + "/" +
-                                      std::to_string(p.robots)));
+                                      std::to_string(p.robots)),
+                   (running + within_limit) / missions);
       });
   bar.finish(std::to_string(runs.size()) + " missions");
   const std::string table = mission::scavengeTableMarkdown(runs);

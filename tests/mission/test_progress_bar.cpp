@@ -53,6 +53,14 @@ TEST(ProgressBar, LineShowsBarFiguresWallTimeAndTimeLeft) {
   EXPECT_EQ(formatProgressLine("mapping", 0.0, "frame 0/120", 0.0, 0),
             "mapping   0% | frame 0/120 | wall 0 s | ? left");
   EXPECT_EQ(formatProgressLine("x", 1.7, "", 12.0, 4), "x [####] 100% | wall 12 s | 0 s left");
+  // Four objects of five found in 4 minutes of a 600 s hunt's first 120 s: the bar shows 80%,
+  // the time left is bounded by the time limit (4:00 * (1 - 0.2) / 0.2), not 1:00 from 80%.
+  EXPECT_EQ(formatProgressLine("hunt", 0.8, "found 4/5", 240.0, 0, 0.2),
+            "hunt  80% | found 4/5 | wall 4:00 | at most 16:00 left");
+  EXPECT_EQ(formatProgressLine("hunt", 1.0, "found 5/5", 250.0, 0, 0.21),
+            "hunt 100% | found 5/5 | wall 4:10 | 0 s left");  // the target: done
+  EXPECT_EQ(formatProgressLine("hunt", 0.0, "found 0/5", 0.4, 0, 0.0),
+            "hunt   0% | found 0/5 | wall 0 s | ? left");
 }
 
 TEST(ProgressBar, TerminalRedrawsInPlaceAndEndsTheLine) {

@@ -27,7 +27,8 @@ std::string formatDuration(double seconds) {
 }
 
 std::string formatProgressLine(std::string_view label, double fraction_done,
-                               std::string_view status, double elapsed_s, int bar_width) {
+                               std::string_view status, double elapsed_s, int bar_width,
+                               std::optional<double> limit_fraction) {
   const double f = std::clamp(std::isfinite(fraction_done) ? fraction_done : 0.0, 0.0, 1.0);
   std::string line(label);
   if (bar_width > 0) {
@@ -40,8 +41,13 @@ std::string formatProgressLine(std::string_view label, double fraction_done,
   line += percent;
   if (!status.empty()) line += " | " + std::string(status);
   line += " | wall " + formatDuration(elapsed_s);
-  const std::optional<double> left = estimateSecondsLeft(f, elapsed_s);
-  line += " | " + (left ? formatDuration(*left) : std::string("?")) + " left";
+  const std::optional<double> left =
+      f >= 1.0 ? 0.0
+               : estimateSecondsLeft(limit_fraction ? std::clamp(*limit_fraction, 0.0, 1.0) : f,
+                                     elapsed_s);
+  line += " | ";
+  if (limit_fraction && left && *left > 0.0) line += "at most ";
+  line += (left ? formatDuration(*left) : std::string("?")) + " left";
   return line;
 }
 
@@ -80,7 +86,8 @@ void ProgressBar::emit(const std::string& line) {
   drawn_width_ = shown.size();
 }
 
-void ProgressBar::update(double fraction_done, std::string_view status) {
+void ProgressBar::update(double fraction_done, std::string_view status,
+                         std::optional<double> limit_fraction) {
   if (finished_) return;
   const double now_s = wall_clock_();
   const double period_s = config_.redraw_in_place ? config_.redraw_period_s : config_.line_period_s;
@@ -88,7 +95,7 @@ void ProgressBar::update(double fraction_done, std::string_view status) {
   last_output_s_ = now_s;
   updated_ = true;
   emit(formatProgressLine(label_, fraction_done, status, now_s - start_s_,
-                          config_.redraw_in_place ? config_.bar_width : 0));
+                          config_.redraw_in_place ? config_.bar_width : 0, limit_fraction));
 }
 
 void ProgressBar::clear() {

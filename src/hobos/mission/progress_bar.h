@@ -1,7 +1,8 @@
 #pragma once
 // A progress line for long commands: what is done (a bar and a percentage), the command's own
 // figures (simulated time, coverage, objects found, frames), the wall time so far and an
-// estimate of the time left, from the fraction done and the wall time it took:
+// estimate of the time left, from the fraction done (or, as a bound, from the fraction of a
+// time limit) and the wall time it took:
 //
 //   exploring [#########...............]  38% | sim 41.0 s | coverage 34.5% of 90% | 0:52 | ~1:25
 //   left
@@ -37,7 +38,10 @@ class ProgressBar {
   ProgressBar& operator=(const ProgressBar&) = delete;
 
   // `fraction_done` in [0, 1] (clamped); `status` the command's figures ("sim 41.0 s | ...").
-  void update(double fraction_done, std::string_view status);
+  // `limit_fraction`, if given, is how far the command is towards the limit that ends it at
+  // the latest (a mission's simulated time limit); see formatProgressLine.
+  void update(double fraction_done, std::string_view status,
+              std::optional<double> limit_fraction = std::nullopt);
   // Before other output goes to the same terminal: blanks the bar's line, so that the output
   // starts at its beginning; the next update draws the bar again.
   void clear();
@@ -66,10 +70,14 @@ class ProgressBar {
 // A duration for people: "42 s", "3:05", "1:02:03".
 [[nodiscard]] std::string formatDuration(double seconds);
 
-// The line the bar shows (without "\r" or "\n").
+// The line the bar shows (without "\r" or "\n"). With `limit_fraction` the time left is a
+// bound, "at most 3:05 left", from that fraction alone: a mission that ends at its target or
+// its time limit may reach the target at any time (the last of five objects found after four
+// in a minute can take twenty more), while its simulated time runs at a steady rate.
 [[nodiscard]] std::string formatProgressLine(std::string_view label, double fraction_done,
                                              std::string_view status, double elapsed_s,
-                                             int bar_width);
+                                             int bar_width,
+                                             std::optional<double> limit_fraction = std::nullopt);
 
 // How far a mission is that ends at whichever comes first, its time limit or its target (a
 // coverage, a count of objects): the larger of time / max_time and measure / target, in
