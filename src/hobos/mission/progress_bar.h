@@ -4,8 +4,9 @@
 // estimate of the time left, from the fraction done (or, as a bound, from the fraction of a
 // time limit) and the wall time it took:
 //
-//   exploring [#########...............]  38% | sim 41.0 s | coverage 34.5% of 90% | 0:52 | ~1:25
-//   left
+//   mapping [#########...............]  38% | frame 46/120 | wall 52 s | 1:25 left
+//   exploring [#.......]  38% | sim 41.0 s of 900 s | coverage 34.5% of 90% | wall 52 s |
+//   at most 18:09 left
 //
 // On a terminal the line is redrawn in place ("\r", at most `redraw_period_s` apart); elsewhere
 // (a log, a pipe) plain lines are written, at most one per `line_period_s`, and one at the end.
