@@ -5,7 +5,7 @@
 // time limit) and the wall time it took:
 //
 //   mapping [#########...............]  38% | frame 46/120 | wall 52 s | 1:25 left
-//   exploring [#.......]  38% | sim 41.0 s of 900 s | coverage 34.5% of 90% | wall 52 s |
+//   exploring [###.....]  38% | sim 41.0 s of 900 s | coverage 34.5% of 90% | wall 52 s |
 //   at most 18:09 left
 //
 // On a terminal the line is redrawn in place ("\r", at most `redraw_period_s` apart); elsewhere
