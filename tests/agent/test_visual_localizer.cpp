@@ -97,6 +97,30 @@ TEST(VisualLocalizer, KeepsADriftingRobotOnItsTrueTrack) {
   EXPECT_LT(median(localized_error), 0.2);
 }
 
+TEST(VisualLocalizer, ThePredictionsUncertaintyGrowsWithTheDistanceNotWithTheImageRate) {
+  // Blind images along 10 m and a quarter turn: one every 0.1 m, or one every 2 m.
+  const Scene scene;
+  const auto map = firstRun(scene);
+  const VisualLocalizerConfig config;
+  const auto after = [&](int images) {
+    VisualLocalizer localizer(map, robotCamera(), scene.camera.intrinsics(), config);
+    for (int k = 0; k <= images; ++k) {
+      const double f = double(k) / images;
+      (void)localizer.onImage(vision::ImageFeatures{}, {1.0 + 10.0 * f, 2.2, f * M_PI / 2});
+    }
+    return localizer.covariance();
+  };
+  const Mat3d often = after(100), seldom = after(5);
+  const double sigma_m = std::hypot(config.start_sigma_m, 10.0 * config.sigma_m_per_m);
+  const double sigma_rad = std::hypot(
+      config.start_sigma_rad, 10.0 * config.sigma_rad_per_m + M_PI / 2 * config.sigma_rad_per_rad);
+  for (const Mat3d& P : {often, seldom}) {
+    EXPECT_NEAR(std::sqrt(P(0, 0)), sigma_m, 1e-9);
+    EXPECT_NEAR(std::sqrt(P(1, 1)), sigma_m, 1e-9);
+    EXPECT_NEAR(std::sqrt(P(2, 2)), sigma_rad, 1e-9);
+  }
+}
+
 TEST(VisualLocalizer, ABlindCameraKeepsTheOdometryAndBadInputIsRefused) {
   const Scene scene;
   const auto map = firstRun(scene);

@@ -52,8 +52,9 @@ VisualLocalizer::VisualLocalizer(std::shared_ptr<const vision::ViewMap> map,
       index_(*map_, config.index),
       hmm_(map_->graph().transitionMatrix(), config.hmm),
       R_level_current_(levellingOf(T_robot_camera.linear())) {
-  P_.diagonal() << std::pow(config.start_sigma_m, 2), std::pow(config.start_sigma_m, 2),
+  P_at_fix_.diagonal() << std::pow(config.start_sigma_m, 2), std::pow(config.start_sigma_m, 2),
       std::pow(config.start_sigma_rad, 2);
+  P_ = P_at_fix_;
   std::string error;
   if (!config.isValid(&error)) throw InputError("visual localizer: " + error);
   if (!intrinsics.isValid(&error)) throw InputError("visual localizer: intrinsics: " + error);
@@ -70,16 +71,23 @@ sim::Pose2d VisualLocalizer::pose(const sim::Pose2d& odometry) const {
 LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
                                           const sim::Pose2d& odometry) {
   LocalizationStep step;
-  // Prediction: the estimate follows the odometry, its uncertainty grows with the motion.
+  // Prediction: the estimate follows the odometry, and its uncertainty grows in proportion to
+  // the distance driven and the angle turned since the last fix (odometry drifts by a scale
+  // bias, which does not average out). Adding (sigma * step)^2 for each image instead made the
+  // growth depend on how often images come: at 0.15 m per image, sigma after 10 m was 0.06 m,
+  // not 0.5 m, and the gate then dropped the right views after a wrong fix for minutes.
   if (last_odometry_) {
     const sim::Pose2d delta = sim::between(*last_odometry_, odometry);
-    const double metres = std::hypot(delta.x_m, delta.y_m);
-    P_(0, 0) += std::pow(config_.sigma_m_per_m * metres, 2);
-    P_(1, 1) += std::pow(config_.sigma_m_per_m * metres, 2);
-    P_(2, 2) += std::pow(
-        config_.sigma_rad_per_m * metres + config_.sigma_rad_per_rad * std::abs(delta.yaw_rad), 2);
+    driven_since_fix_m_ += std::hypot(delta.x_m, delta.y_m);
+    turned_since_fix_rad_ += std::abs(delta.yaw_rad);
   }
   last_odometry_ = odometry;
+  P_ = P_at_fix_;
+  P_(0, 0) += std::pow(config_.sigma_m_per_m * driven_since_fix_m_, 2);
+  P_(1, 1) += std::pow(config_.sigma_m_per_m * driven_since_fix_m_, 2);
+  P_(2, 2) += std::pow(config_.sigma_rad_per_m * driven_since_fix_m_ +
+                           config_.sigma_rad_per_rad * turned_since_fix_rad_,
+                       2);
   const vision::ImageFeatures query = vision::strongestKeypoints(image, config_.query_keys);
   const vision::ViewMapCorrespondences c = index_.match(query);
   step.location = hmm_.update(c.location_matches);  // Eqs. (1)-(3)
@@ -179,6 +187,8 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
   P_.setZero();
   P_.topLeftCorner<2, 2>() = P_xy_after;
   P_(2, 2) = yaw_variance_after;
+  P_at_fix_ = P_;
+  driven_since_fix_m_ = turned_since_fix_rad_ = 0.0;
   correction_ = sim::compose(step.fix, sim::between(odometry, sim::Pose2d{}));
   step.fixed = true;
   ++fixes_;

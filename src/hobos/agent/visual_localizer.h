@@ -12,10 +12,10 @@
 // points), and the heading is the view's heading plus the turn. (The paper gives none of this;
 // Kosecka et al. 2005, which it follows, use the best view alone.) These are measurements of a
 // small Kalman filter whose prediction is the odometry: its uncertainty grows with the distance
-// driven, each ray's with its range and the inverse of the image motion it rests on (a short
-// baseline gives a poor direction). A ray or heading more than gate_sigma standard deviations from
-// the prediction is an outlier (the HMM in a wrong location, a view of a place that looks alike)
-// and is dropped.
+// driven since the last fix, each ray's with its range and the inverse of the image motion it
+// rests on (a short baseline gives a poor direction). A ray or heading more than gate_sigma
+// standard deviations from the prediction is an outlier (the HMM in a wrong location, a view of a
+// place that looks alike) and is dropped.
 
 #include <memory>
 #include <optional>
@@ -40,7 +40,8 @@ struct VisualLocalizerConfig {
   int fix_views = 3;          // the best matched views of the HMM's location
   int min_view_matches = 16;  // a view with fewer matched keys gives no ray
   // The prediction's uncertainty: at the start, and its growth per metre driven and per radian
-  // turned (standard deviations; generous against the simulator's 1% odometry).
+  // turned since the last fix (standard deviations, in proportion: odometry drifts by a scale
+  // bias; generous against the simulator's 1%).
   double start_sigma_m = 0.1, start_sigma_rad = 0.05;
   double sigma_m_per_m = 0.05, sigma_rad_per_m = 0.02, sigma_rad_per_rad = 0.02;
   // A ray's direction: image_noise / (median image motion), at least min_bearing_sigma_rad.
@@ -91,7 +92,9 @@ class VisualLocalizer {
   Mat3d R_level_current_;
   sim::Pose2d correction_{};  // pose = correction (+) odometry
   std::optional<sim::Pose2d> last_odometry_;
-  Mat3d P_ = Mat3d::Zero();
+  Mat3d P_ = Mat3d::Zero();         // now: P_at_fix_ plus the growth since
+  Mat3d P_at_fix_ = Mat3d::Zero();  // after the last fix (at first, the start's)
+  double driven_since_fix_m_ = 0.0, turned_since_fix_rad_ = 0.0;
   std::size_t fixes_ = 0, refused_ = 0;
 };
 
