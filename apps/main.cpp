@@ -368,6 +368,46 @@ int runSim(const SimOptions& o) {
   return 0;
 }
 
+// --serve, --serve-host and --serve-keep of the commands that run an exploration.
+struct ServeOptions {
+  int port = -1;  // -1: not served
+  std::string host = "127.0.0.1";
+  bool keep = false;
+
+  void check() const {
+    if (keep && port < 0) throw InputError("--serve-keep needs --serve PORT");
+  }
+  // The live view of the mission writing to `out`, or none without --serve.
+  [[nodiscard]] std::unique_ptr<mission::ExploreLiveView> start(const fs::path& out) const {
+    if (port < 0) return nullptr;
+    auto live = std::make_unique<mission::ExploreLiveView>(
+        mission::ReportServerConfig{out, host, std::uint16_t(port), {}});
+    std::printf("live report: %s\n", live->server().pageUrl().c_str());
+    std::fflush(stdout);
+    return live;
+  }
+  // After the outputs are written: with --serve-keep, the folder until Ctrl-C.
+  void finish(mission::ExploreLiveView* live, const fs::path& out) const {
+    if (live == nullptr || !keep) return;
+    std::printf("report: %s (serving %s until Ctrl-C)\n", live->server().pageUrl().c_str(),
+                out.c_str());
+    std::fflush(stdout);
+    live->server().waitForInterrupt();
+  }
+};
+
+void addServeOptions(CLI::App* cmd, ServeOptions& o) {
+  cmd->add_option("--serve", o.port,
+                  "While the mission runs, serve its report page live on this port of "
+                  "--serve-host (0: any free port; open the address it prints): coverage and "
+                  "trajectories as they grow, the map and metrics when it ends")
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--serve-host", o.host, "The address --serve listens on")->capture_default_str();
+  cmd->add_flag("--serve-keep", o.keep,
+                "With --serve: once the outputs are written, go on serving the folder until "
+                "Ctrl-C (without it the command exits, as without --serve)");
+}
+
 struct ExploreOptions {
   std::string world = "carpark";
   std::uint64_t world_seed = 1;
@@ -389,9 +429,7 @@ struct ExploreOptions {
   std::string radio = "ideal";
   bool measure_whole_patches = false;
   fs::path out = "hobos-explore";
-  int serve_port = -1;  // -1: not served
-  std::string serve_host = "127.0.0.1";
-  bool serve_keep = false;
+  ServeOptions serve;
 };
 
 void addExploreCommand(CLI::App& app, ExploreOptions& o) {
@@ -451,20 +489,11 @@ void addExploreCommand(CLI::App& app, ExploreOptions& o) {
                 "Also encode each sent patch whole, to compare with its delta updates "
                 "(metrics.json: patch_updates)");
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
-  cmd->add_option("--serve", o.serve_port,
-                  "While the mission runs, serve its report page live on this port of "
-                  "--serve-host (0: any free port; open the address it prints): coverage and "
-                  "trajectories as they grow, the map and metrics when it ends")
-      ->check(CLI::Range(0, 65535));
-  cmd->add_option("--serve-host", o.serve_host, "The address --serve listens on")
-      ->capture_default_str();
-  cmd->add_flag("--serve-keep", o.serve_keep,
-                "With --serve: once the outputs are written, go on serving the folder until "
-                "Ctrl-C (without it the command exits, as without --serve)");
+  addServeOptions(cmd, o.serve);
 }
 
 int runExplore(const ExploreOptions& o) {
-  if (o.serve_keep && o.serve_port < 0) throw InputError("--serve-keep needs --serve PORT");
+  o.serve.check();
   const sim::World world = loadWorld(o.world, o.world_seed);
   mission::ExploreMissionConfig config;
   config.robots = o.robots;
@@ -495,13 +524,7 @@ int runExplore(const ExploreOptions& o) {
       world.explore_box.max.y() - world.explore_box.min.y(),
       world.explore_box.max.z() - world.explore_box.min.z(), o.robots, o.strategy.c_str(),
       o.marking.c_str(), o.radio.c_str());
-  std::unique_ptr<mission::ExploreLiveView> live;
-  if (o.serve_port >= 0) {
-    live = std::make_unique<mission::ExploreLiveView>(
-        mission::ReportServerConfig{o.out, o.serve_host, std::uint16_t(o.serve_port), {}});
-    std::printf("live report: %s\n", live->server().pageUrl().c_str());
-    std::fflush(stdout);
-  }
+  const std::unique_ptr<mission::ExploreLiveView> live = o.serve.start(o.out);
   mission::ProgressBar bar = progressBar("exploring");
   const mission::ExploreMissionResult result = mission::runExploreMission(
       world, config,
@@ -534,12 +557,7 @@ int runExplore(const ExploreOptions& o) {
       "%s/metrics.json\nreport: %s/report.html (open it in a browser)\n",
       result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
       result.wall_time_s, o.out.c_str(), o.out.c_str());
-  if (live && o.serve_keep) {
-    std::printf("report: %s (serving %s until Ctrl-C)\n", live->server().pageUrl().c_str(),
-                o.out.c_str());
-    std::fflush(stdout);
-    live->server().waitForInterrupt();
-  }
+  o.serve.finish(live.get(), o.out);
   return 0;  // the live view sends what is pending (2 s at most) and stops
 }
 
@@ -745,6 +763,7 @@ struct FleetOptions {
   fs::path config;
   fs::path out = "hobos-fleet";
   RobotId id = 0;
+  ServeOptions serve;  // sim-server
 };
 
 void addFleetCommands(CLI::App& app, FleetOptions& o) {
@@ -757,6 +776,7 @@ void addFleetCommands(CLI::App& app, FleetOptions& o) {
       ->required()
       ->check(CLI::ExistingFile);
   server->add_option("--out", o.out, "Output folder")->capture_default_str();
+  addServeOptions(server, o.serve);
   CLI::App* robot = app.add_subcommand(
       "robot",
       "Run one robot's whole stack as its own process: it explores the world a sim server "
@@ -773,8 +793,10 @@ void logLine(const std::string& line) {
 }
 
 int runSimServer(const FleetOptions& o) {
+  o.serve.check();
   const mission::FleetConfig config = mission::loadFleetConfig(o.config);
   const sim::World world = loadWorld(config.world, config.world_seed);
+  const std::unique_ptr<mission::ExploreLiveView> live = o.serve.start(o.out);
   mission::ProgressBar bar = progressBar("fleet exploring");
   const double max_time_s = config.mission.max_time_s, stop = config.mission.stop_coverage;
   mission::SimServerEvents events;
@@ -787,10 +809,12 @@ int runSimServer(const FleetOptions& o) {
                coverageStatus(sim_time_s, max_time_s, coverage, stop),
                mission::missionFractionDone(sim_time_s, max_time_s, 0.0, 0.0));
   };
+  if (live) events.observer = live->observer();
   const mission::FleetMissionResult fleet = mission::runSimServer(world, config, events);
   bar.finish(fleet.mission.end_reason);
   const mission::ExploreMissionResult& result = fleet.mission;
   mission::writeExploreOutputs(o.out, result, config.mission);
+  if (live) live->finish(result);
   for (std::size_t i = 0; i < result.robots.size(); ++i) {
     const mission::ExplorerRun& run = result.robots[i];
     std::printf("%s: %.1f m driven, %d views, connected %u time(s)%s\n", run.name.c_str(),
@@ -804,6 +828,7 @@ int runSimServer(const FleetOptions& o) {
       "%s/metrics.json\nreport: %s/report.html (open it in a browser)\n",
       result.end_reason.c_str(), result.sim_time_s, 100.0 * last.grid, 100.0 * last.truth,
       result.wall_time_s, o.out.c_str(), o.out.c_str());
+  o.serve.finish(live.get(), o.out);
   return 0;
 }
 

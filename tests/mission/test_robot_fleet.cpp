@@ -124,6 +124,12 @@ TEST(RobotFleet, AKilledRobotLeavesTheOthersExploringAndRejoinsWithThePublicMap)
       std::this_thread::sleep_for(std::chrono::seconds(2));
     }
   };
+  // `--serve`'s live view: the result so far at each sample, its true tracks up to then.
+  std::vector<std::pair<double, double>> observed;  // (last sample's time, last true pose's)
+  events.observer = [&](const ExploreMissionResult& so_far) {
+    observed.emplace_back(so_far.coverage.back().time_s,
+                          so_far.robots[0].true_trajectory.back().time_s);
+  };
   for (RobotId i = 0; i < 3; ++i)
     robots.push_back(std::make_unique<RobotProcess>(i, config_path, log_of(int(i))));
   const FleetMissionResult result = runSimServer(pillarRoom(), config, events);
@@ -138,6 +144,11 @@ TEST(RobotFleet, AKilledRobotLeavesTheOthersExploringAndRejoinsWithThePublicMap)
               mission.end_reason.c_str(), mission.sim_time_s, lost_at_s,
               mission.coverage.back().grid);
   EXPECT_EQ(result.connections, (std::vector<std::uint32_t>{1, 2, 1}));
+  ASSERT_EQ(observed.size(), mission.coverage.size());
+  for (std::size_t k = 0; k < observed.size(); ++k) {
+    EXPECT_EQ(observed[k].first, mission.coverage[k].time_s) << k;
+    EXPECT_NEAR(observed[k].second, observed[k].first, 0.2) << k;  // within a control step
+  }
   ASSERT_TRUE(result.reports[0] && result.reports[1] && result.reports[2]);
   // While robot 1 was gone the others drove on and the fleet's coverage grew.
   const auto poseAt = [](const std::vector<StampedPose>& trajectory, double t) {

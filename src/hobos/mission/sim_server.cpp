@@ -217,6 +217,7 @@ FleetMissionResult runSimServer(const sim::World& world, const FleetConfig& conf
       const CoverageSample& last = result.coverage.back();
       const double covered = mission.stop_on_truth ? last.truth : last.grid;
       if (events.progress) events.progress(last.time_s, covered);
+      if (events.observer) events.observer(result);
       if (covered >= mission.stop_coverage) {
         result.stop_time_s = last.time_s;
         result.end_reason = std::string(mission.stop_on_truth ? "ground-truth" : "grid") +

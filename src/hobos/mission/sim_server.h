@@ -24,6 +24,9 @@ namespace hobos::mission {
 struct SimServerEvents {
   std::function<void(double sim_time_s, double coverage)> progress;
   std::function<void(const std::string& line)> log;  // connections, losses
+  // At each coverage sample: the result so far (true and odometry trajectories, coverage; the
+  // robots' own figures come with their reports at the end), as runExploreMission's observer.
+  ExploreObserver observer;
 };
 
 struct FleetMissionResult {
