@@ -174,43 +174,46 @@ StopNavigatorConfig smallRobot() {
   return config;
 }
 
+// The infrared pair's readings (nullopt: nothing in range).
+std::vector<RangeReading> infrared(std::optional<double> left_m, std::optional<double> right_m) {
+  const auto pair = sim::hobosInfraredPair();
+  return {{pair[0].T_robot_sensor, left_m}, {pair[1].T_robot_sensor, right_m}};
+}
+
+// Halted at `pose` by something close (turning away at the look-round rate), then the step
+// once it is clear.
+sim::Velocity stepClearAfterHalt(StopNavigator& navigator, double time_s, const sim::Pose2d& pose,
+                                 const StopNavigatorConfig& config) {
+  const sim::Velocity halted = navigator.step(time_s, pose, infrared(0.20, 0.22));
+  EXPECT_EQ(halted.v_mps, 0.0);
+  EXPECT_EQ(std::abs(halted.w_rps), config.look_turn_rate_rps);
+  return navigator.step(time_s + 0.05, pose, infrared(std::nullopt, std::nullopt));
+}
+
 TEST(StopNavigator, FacingACornerItKeepsTurningOneWay) {
   StopNavigator navigator(roomPlan(), {{6.5, 2.0}}, smallRobot());
-  const auto pair = sim::hobosInfraredPair();
-  auto readings = [&](double left_m, double right_m) {
-    return std::vector<RangeReading>{{pair[0].T_robot_sensor, left_m},
-                                     {pair[1].T_robot_sensor, right_m}};
-  };
   const sim::Pose2d pose{0.8, 2.0, 0.0};
-  const sim::Velocity first = navigator.step(0.0, pose, readings(0.20, 0.22));
+  const sim::Velocity first = navigator.step(0.0, pose, infrared(0.20, 0.22));
   EXPECT_EQ(first.v_mps, 0.0);
   EXPECT_LT(first.w_rps, 0.0);  // away from the nearer, left, sensor
   // Turning, the right sensor comes nearer: it goes on turning the same way.
   for (int i = 1; i <= 10; ++i) {
     const sim::Velocity v =
-        navigator.step(0.05 * i, pose, i % 2 ? readings(0.22, 0.20) : readings(0.20, 0.22));
+        navigator.step(0.05 * i, pose, i % 2 ? infrared(0.22, 0.20) : infrared(0.20, 0.22));
     EXPECT_EQ(v.w_rps, first.w_rps) << i;
   }
   // Clear: the next obstacle chooses afresh.
-  (void)navigator.step(0.6, pose, readings(1.0, 1.0));
-  EXPECT_GT(navigator.step(0.65, pose, readings(0.22, 0.20)).w_rps, 0.0);
+  (void)navigator.step(0.6, pose, infrared(1.0, 1.0));
+  EXPECT_GT(navigator.step(0.65, pose, infrared(0.22, 0.20)).w_rps, 0.0);
 }
 
 TEST(StopNavigator, ClearOfWhatHaltedItItStepsStraightOnButNeverIntoWhatThePlanBlocks) {
   // The room's west wall, grown by the small robot's radius, blocks x < 0.2 m for its centre.
-  const auto pair = sim::hobosInfraredPair();
-  const std::vector<RangeReading> close{{pair[0].T_robot_sensor, 0.20},
-                                        {pair[1].T_robot_sensor, 0.22}};
-  const std::vector<RangeReading> clear{{pair[0].T_robot_sensor, std::nullopt},
-                                        {pair[1].T_robot_sensor, std::nullopt}};
   const StopNavigatorConfig config = smallRobot();
-  // Driving on to `stop`: halted (turning away at the look-round rate), then clear.
+  // Driving on to `stop`: halted, then clear.
   const auto after_halt = [&](const sim::Pose2d& pose, const Eigen::Vector2d& stop) {
     StopNavigator navigator(roomPlan(), {stop}, config);
-    const sim::Velocity halted = navigator.step(0.0, pose, close);
-    EXPECT_EQ(halted.v_mps, 0.0);
-    EXPECT_EQ(std::abs(halted.w_rps), config.look_turn_rate_rps);
-    return navigator.step(0.05, pose, clear);
+    return stepClearAfterHalt(navigator, 0.0, pose, config);
   };
   const double straight_on = config.ir_escape_mps;
   // On free floor, facing free floor: the step straight on.
@@ -228,11 +231,6 @@ TEST(StopNavigator, ClearOfWhatHaltedItItNeverStepsStraightOnIntoWhatItBumped) {
   // As at an office door: the bumper found a jamb the plan puts elsewhere (the pose had
   // drifted), the robot backed off, and the infrared halted it. Stepping straight on, it
   // bumped the same jamb again, and so on for minutes.
-  const auto pair = sim::hobosInfraredPair();
-  const std::vector<RangeReading> close{{pair[0].T_robot_sensor, 0.20},
-                                        {pair[1].T_robot_sensor, 0.22}};
-  const std::vector<RangeReading> clear{{pair[0].T_robot_sensor, std::nullopt},
-                                        {pair[1].T_robot_sensor, std::nullopt}};
   const StopNavigatorConfig config = smallRobot();
   // Bumped at `contact_robot` at (3, 2), backed off to `pose`, halted, then clear.
   const auto after_bump_and_halt = [&](const Vec3d& contact_robot, const sim::Pose2d& pose) {
@@ -240,10 +238,7 @@ TEST(StopNavigator, ClearOfWhatHaltedItItNeverStepsStraightOnIntoWhatItBumped) {
     navigator.onBump(10.0, {3.0, 2.0, 0.0}, contact_robot);
     EXPECT_LT(navigator.step(10.05, {3.0, 2.0, 0.0}, {}).v_mps, 0.0);  // backing off
     const double backed_s = 10.05 + config.bump_back_off_m / config.bump_back_off_mps + 0.1;
-    const sim::Velocity halted = navigator.step(backed_s, pose, close);
-    EXPECT_EQ(halted.v_mps, 0.0);
-    EXPECT_EQ(std::abs(halted.w_rps), config.look_turn_rate_rps);
-    return navigator.step(backed_s + 0.05, pose, clear);
+    return stepClearAfterHalt(navigator, backed_s, pose, config);
   };
   const double straight_on = config.ir_escape_mps;
   const Vec3d ahead_left(0.07, 0.07, 0.05);  // the marks: (3.0, 2.14), (3.07, 2.07), (3.14, 2.0)
