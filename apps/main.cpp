@@ -80,6 +80,34 @@ std::string foundStatus(const mission::ScavengeProgressInfo& p, double max_time_
   return text;
 }
 
+// One scavenger mission's progress: a bar for the first runs, then one for the hunt (each
+// times its own phase: a hunt's simulated second costs more wall time than a first run's).
+class ScavengeBars {
+ public:
+  ScavengeBars(const std::string& prefix, double max_time_s)
+      : first_runs_(progressBar(prefix + "first runs")),
+        hunt_(progressBar(prefix + "hunt")),
+        max_time_s_(max_time_s) {}
+
+  void update(const mission::ScavengeProgressInfo& p) {
+    if (p.phase == mission::ScavengePhase::kFirstRun) {
+      first_runs_.update(
+          p.robots ? double(p.first_runs_done) / p.robots : 1.0,
+          std::to_string(p.first_runs_done) + "/" + std::to_string(p.robots) + " robots done");
+      return;
+    }
+    first_runs_.finish("");
+    hunt_.update(
+        mission::missionFractionDone(p.sim_time_s, max_time_s_, p.objects_found, p.objects),
+        foundStatus(p, max_time_s_), mission::missionFractionDone(p.sim_time_s, max_time_s_, 0, 0));
+  }
+  void finish(const std::string& end_reason) { hunt_.finish(end_reason); }
+
+ private:
+  mission::ProgressBar first_runs_, hunt_;
+  double max_time_s_;
+};
+
 // --world and --world-seed, as every command that loads a world has them.
 void addWorldOptions(CLI::App& cmd, std::string& world, std::uint64_t& world_seed,
                      const std::string& description) {
@@ -697,22 +725,10 @@ int runScavenge(const ScavengeOptions& o) {
     std::printf("floor plan %s: %d x %d cells of %g m\n", config.floor_plan_name.c_str(),
                 config.floor_plan->width, config.floor_plan->height,
                 config.floor_plan->resolution_m);
-  mission::ProgressBar first_run = progressBar("first runs"), hunt = progressBar("hunt");
-  const mission::ScavengeMissionResult result =
-      mission::runScavengeMission(world, config, [&](const mission::ScavengeProgressInfo& p) {
-        if (p.phase == mission::ScavengePhase::kFirstRun) {
-          first_run.update(
-              p.robots ? double(p.first_runs_done) / p.robots : 1.0,
-              std::to_string(p.first_runs_done) + "/" + std::to_string(p.robots) + " robots done");
-        } else {
-          first_run.finish("");
-          hunt.update(mission::missionFractionDone(p.sim_time_s, config.max_time_s, p.objects_found,
-                                                   p.objects),
-                      foundStatus(p, config.max_time_s),
-                      mission::missionFractionDone(p.sim_time_s, config.max_time_s, 0.0, 0.0));
-        }
-      });
-  hunt.finish(result.end_reason);
+  ScavengeBars bars("", config.max_time_s);
+  const mission::ScavengeMissionResult result = mission::runScavengeMission(
+      world, config, [&](const mission::ScavengeProgressInfo& p) { bars.update(p); });
+  bars.finish(result.end_reason);
   if (config.deployment_mode == mission::DeploymentMode::kDistributed)
     std::printf(
         "distributed deployment: %s after %.1f s, %llu frames, %llu bytes, %lld piece "
@@ -1035,11 +1051,12 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
   config.out = o.out;
   fs::create_directories(o.out);
   std::vector<mission::ScavengeRunSummary> done;
-  mission::ProgressBar bar = progressBar("bench scavenge");
+  std::unique_ptr<ScavengeBars> bars;  // of the mission running
+  int barred = -1;
   const auto runs = mission::runScavengeExperiment(
       world, config,
       [&](const mission::ScavengeRunSummary& r, int count, int total) {
-        bar.clear();
+        if (bars) bars->finish(r.end_reason);
         std::printf(
             "[%d/%d] %d robot(s), seed %llu: %d/%d found%s, %.2f m off on average; %s "
             "after %.1f s (%.0f s wall)\n",
@@ -1052,21 +1069,15 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
         io::writeFileAtomically(o.out / "runs.csv", [&](std::ostream& f) { f << csv; });
       },
       [&](int running, int missions, const mission::ScavengeProgressInfo& p) {
-        const bool hunting = p.phase == mission::ScavengePhase::kHunt;
-        const double within = hunting ? mission::missionFractionDone(p.sim_time_s, o.max_time_s,
-                                                                     p.objects_found, p.objects)
-                                      : 0.0;
-        const double within_limit =
-            hunting ? mission::missionFractionDone(p.sim_time_s, o.max_time_s, 0.0, 0.0) : 0.0;
-        bar.update((running + within) / missions,
-                   "mission " + std::to_string(running + 1) + "/" + std::to_string(missions) +
-                       " | " +
-                       (hunting ? foundStatus(p, o.max_time_s)
-                                : "first runs " + std::to_string(p.first_runs_done) + "/" +
-                                      std::to_string(p.robots)),
-                   (running + within_limit) / missions);
+        if (running != barred) {
+          bars = std::make_unique<ScavengeBars>("[" + std::to_string(running + 1) + "/" +
+                                                    std::to_string(missions) + "] " +
+                                                    std::to_string(p.robots) + " robot(s): ",
+                                                o.max_time_s);
+          barred = running;
+        }
+        bars->update(p);
       });
-  bar.finish(std::to_string(runs.size()) + " missions");
   const std::string table = mission::scavengeTableMarkdown(runs);
   io::writeFileAtomically(o.out / "table.md", [&](std::ostream& f) { f << table; });
   std::printf("\n%s\nwrote %s/runs.csv and %s/table.md\n", table.c_str(), o.out.c_str(),

@@ -63,8 +63,7 @@ ProgressBar::ProgressBar(std::string label, ProgressBarConfig config, Sink sink,
     : label_(std::move(label)),
       config_(config),
       sink_(std::move(sink)),
-      wall_clock_(std::move(wall_clock)),
-      start_s_(wall_clock_()) {}
+      wall_clock_(std::move(wall_clock)) {}
 
 ProgressBar::~ProgressBar() {
   if (drawn_width_ > 0 && !finished_) sink_("\n");
@@ -90,11 +89,11 @@ void ProgressBar::update(double fraction_done, std::string_view status,
                          std::optional<double> limit_fraction) {
   if (finished_) return;
   const double now_s = wall_clock_();
+  if (!start_s_) start_s_ = now_s;
   const double period_s = config_.redraw_in_place ? config_.redraw_period_s : config_.line_period_s;
   if (last_output_s_ && now_s - *last_output_s_ < period_s) return;
   last_output_s_ = now_s;
-  updated_ = true;
-  emit(formatProgressLine(label_, fraction_done, status, now_s - start_s_,
+  emit(formatProgressLine(label_, fraction_done, status, now_s - *start_s_,
                           config_.redraw_in_place ? config_.bar_width : 0, limit_fraction));
 }
 
@@ -108,8 +107,8 @@ void ProgressBar::clear() {
 }
 
 void ProgressBar::finish(std::string_view status) {
-  if (finished_ || !updated_) return;
-  const double elapsed_s = wall_clock_() - start_s_;
+  if (finished_ || !start_s_) return;
+  const double elapsed_s = wall_clock_() - *start_s_;
   std::string line = label_ + " done";
   if (!status.empty()) line += " | " + std::string(status);
   line += " | wall " + formatDuration(elapsed_s);

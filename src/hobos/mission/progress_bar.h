@@ -1,8 +1,8 @@
 #pragma once
 // A progress line for long commands: what is done (a bar and a percentage), the command's own
-// figures (simulated time, coverage, objects found, frames), the wall time so far and an
-// estimate of the time left, from the fraction done (or, as a bound, from the fraction of a
-// time limit) and the wall time it took:
+// figures (simulated time, coverage, objects found, frames), the wall time since its first
+// update and an estimate of the time left, from the fraction done (or, as a bound, from the
+// fraction of a time limit) and the wall time it took:
 //
 //   mapping [#########...............]  38% | frame 46/120 | wall 52 s | 1:25 left
 //   exploring [###.....]  38% | sim 41.0 s of 900 s | coverage 34.5% of 90% | wall 52 s |
@@ -57,10 +57,9 @@ class ProgressBar {
   ProgressBarConfig config_;
   Sink sink_;
   WallClock wall_clock_;
-  double start_s_ = 0.0;
+  std::optional<double> start_s_;  // the first update: the work it shows starts there
   std::optional<double> last_output_s_;
   std::size_t drawn_width_ = 0;  // of the line now on the terminal (0: none)
-  bool updated_ = false;
   bool finished_ = false;
 };
 

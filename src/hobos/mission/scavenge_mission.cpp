@@ -403,6 +403,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     first_run.sift = config.agent.sift;
     std::mutex progress_mutex;
     int first_runs_done = 0;
+    if (progress)  // the first runs start (a progress bar times them from here)
+      progress({ScavengePhase::kFirstRun, 0.0, 0, config.robots, 0, int(world.objects.size())});
     tbb::parallel_for(std::size_t{0}, first_runs.size(), [&](std::size_t i) {
       ScavengerRun& run = result.robots[i];
       first_runs[i] = driveFirstRun(building, nav, run.tour_world, run.start, bodies[i],

@@ -150,12 +150,12 @@ struct ScavengeMissionResult {
   int people = 0;
 };
 
-// Progress: after each robot's first run, then every simulated second of the hunt and at each
-// object found.
+// Progress: when the first runs start and after each robot's, then every simulated second of
+// the hunt and at each object found.
 enum class ScavengePhase : std::uint8_t { kFirstRun, kHunt };
 struct ScavengeProgressInfo {
   ScavengePhase phase = ScavengePhase::kHunt;
-  double sim_time_s = 0.0;  // of the hunt, or of the first run just finished
+  double sim_time_s = 0.0;  // of the hunt, or of the first run just finished (0: none yet)
   int first_runs_done = 0, robots = 0;
   int objects_found = 0, objects = 0;
 };
