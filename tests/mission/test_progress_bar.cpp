@@ -115,6 +115,19 @@ TEST(ProgressBar, ElsewherePlainLinesAtMostEveryTenSeconds) {
   EXPECT_EQ(t.text.back(), '\n');
 }
 
+TEST(ProgressBar, ABarTimesFromItsFirstUpdate) {
+  // The hunt's bar is made with the first runs' and first updated when they end, 10 min on.
+  FakeTerminal t;
+  ProgressBar hunt = t.bar("hunt", false);
+  t.now_s += 600.0;
+  hunt.update(0.0, "sim 0 s");
+  t.now_s += 10.0;
+  hunt.update(0.4, "sim 240 s", 0.4);
+  EXPECT_EQ(t.text,
+            "hunt   0% | sim 0 s | wall 0 s | ? left\n"
+            "hunt  40% | sim 240 s | wall 10 s | at most 15 s left\n");
+}
+
 TEST(ProgressBar, ABarNeverUpdatedWritesNothing) {
   FakeTerminal t;
   {
