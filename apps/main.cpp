@@ -73,6 +73,11 @@ std::string coverageStatus(double sim_time_s, double max_time_s, double coverage
 }
 
 // "sim 41.0 s of 900 s | found 1/2"
+// How far a mission is towards its time limit: the progress bar's bound on the time left.
+double timeLimitFraction(double sim_time_s, double max_time_s) {
+  return mission::missionFractionDone(sim_time_s, max_time_s, 0.0, 0.0);
+}
+
 std::string foundStatus(const mission::ScavengeProgressInfo& p, double max_time_s) {
   char text[96];
   std::snprintf(text, sizeof(text), "sim %.1f s of %.0f s | found %d/%d", p.sim_time_s, max_time_s,
@@ -99,7 +104,7 @@ class ScavengeBars {
     first_runs_.finish("");
     hunt_.update(
         mission::missionFractionDone(p.sim_time_s, max_time_s_, p.objects_found, p.objects),
-        foundStatus(p, max_time_s_), mission::missionFractionDone(p.sim_time_s, max_time_s_, 0, 0));
+        foundStatus(p, max_time_s_), timeLimitFraction(p.sim_time_s, max_time_s_));
   }
   void finish(const std::string& end_reason) { hunt_.finish(end_reason); }
 
@@ -560,7 +565,7 @@ int runExplore(const ExploreOptions& o) {
         bar.update(
             mission::missionFractionDone(sim_time_s, o.max_time_s, coverage, o.stop_coverage),
             coverageStatus(sim_time_s, o.max_time_s, coverage, o.stop_coverage),
-            mission::missionFractionDone(sim_time_s, o.max_time_s, 0.0, 0.0));
+            timeLimitFraction(sim_time_s, o.max_time_s));
       },
       live ? live->observer() : mission::ExploreObserver{});
   bar.finish(result.end_reason);
@@ -823,7 +828,7 @@ int runSimServer(const FleetOptions& o) {
   events.progress = [&](double sim_time_s, double coverage) {
     bar.update(mission::missionFractionDone(sim_time_s, max_time_s, coverage, stop),
                coverageStatus(sim_time_s, max_time_s, coverage, stop),
-               mission::missionFractionDone(sim_time_s, max_time_s, 0.0, 0.0));
+               timeLimitFraction(sim_time_s, max_time_s));
   };
   if (live) events.observer = live->observer();
   const mission::FleetMissionResult fleet = mission::runSimServer(world, config, events);
