@@ -1010,6 +1010,7 @@ struct BenchScavengeOptions {
   std::string localization = "vision";
   double max_time_s = 1800.0;
   ViewLinkOptions view_links;
+  bool compare_hmm_neighbours = false;
   fs::path out = "hobos-bench-scavenge";
 };
 
@@ -1038,6 +1039,10 @@ void addBenchScavengeCommand(CLI::App& bench, BenchScavengeOptions& o) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   addViewLinkOptions(*cmd, o.view_links);
+  cmd->add_flag("--compare-hmm-neighbours", o.compare_hmm_neighbours,
+                "vision: beside each robot's HMM, judge open-loop HMMs on the same images with "
+                "the paper's neighbours, and with views linked within 0.5 m, 1 m, and 1 m and 45 "
+                "degrees (metrics.json: vision.hmm_right_by_neighbours)");
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -1050,6 +1055,9 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
   config.mission.max_time_s = o.max_time_s;
   config.mission.first_run.max_time_s = o.max_time_s;
   o.view_links.apply(config.mission.first_run.view_map);
+  if (o.compare_hmm_neighbours)
+    config.mission.compare_hmm_neighbours = {
+        {0.0, M_PI}, {0.5, M_PI}, {1.0, M_PI}, {1.0, 45.0 * M_PI / 180.0}};
   config.mission.localization = o.localization == "odometry"
                                     ? mission::ScavengeLocalization::kOdometry
                                     : mission::ScavengeLocalization::kVision;

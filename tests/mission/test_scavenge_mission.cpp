@@ -25,6 +25,9 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
   config.robots = 2;
   config.people = 2;
   config.max_time_s = 400.0;
+  // Open-loop HMMs beside the robots' own: one with the same (the paper's) neighbours, one
+  // with views linked within 1 m.
+  config.compare_hmm_neighbours = {{0.0, M_PI}, {1.0, M_PI}};
   const ScavengeMissionResult r = runScavengeMission(twoRooms(), config);
   std::printf("  %s after %.1f s (wall %.1f s)\n", r.end_reason.c_str(), r.sim_time_s,
               r.wall_time_s);
@@ -42,6 +45,10 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
         run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, run.hmm_right,
         run.localized_images, run.hmm_same_place, run.naive_right, run.naive_same_place, run.fixes,
         run.fixes_refused, run.localization.rmse_m, run.odometry_localization.rmse_m);
+  for (const ScavengerRun& run : r.robots)
+    std::printf("  %s: open-loop HMMs right %zu (paper's neighbours), %zu (views within 1 m)\n",
+                run.name.c_str(), run.hmm_right_by_neighbours.at(0),
+                run.hmm_right_by_neighbours.at(1));
   EXPECT_TRUE(r.deployment.contiguous);
   EXPECT_NE(r.robots[0].region, r.robots[1].region);
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.bumps, 0u) << run.name;
@@ -62,6 +69,8 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
     EXPECT_LE(run.hmm_same_place, run.localized_images) << run.name;
     EXPECT_GT(run.fixes, run.localized_images / 2) << run.name;
     EXPECT_LT(run.localization.rmse_m, 0.2) << run.name;
+    // The open-loop HMM with the robot's own neighbours is the robot's HMM, image by image.
+    EXPECT_EQ(run.hmm_right_by_neighbours.at(0), run.hmm_right) << run.name;
   }
   // Found objects spread over HOBOSnet: each robot knows both at the end.
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.objects_known, 2U) << run.name;

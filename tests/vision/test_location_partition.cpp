@@ -155,6 +155,12 @@ TEST(ViewMapTest, LocationsWithViewsRecordedNearEachOtherCanBeLinked) {
   EXPECT_EQ(linked.graph().neighbours(1), (std::vector<int>{0, 2}));  // as in the chain
   near.link_views_within_m = 0.44;
   EXPECT_FALSE(ViewMap::build(views, near).graph().areNeighbours(0, 2));
+  // The same links added to a map built without them (the mission's compared HMMs).
+  const ViewMap plain = ViewMap::build(views);
+  EXPECT_FALSE(plain.graph().areNeighbours(0, 2));
+  EXPECT_TRUE(linkedByPose(plain, 0.46, M_PI).areNeighbours(0, 2));
+  EXPECT_FALSE(linkedByPose(plain, 0.44, M_PI).areNeighbours(0, 2));
+  EXPECT_EQ(linkedByPose(plain, 0.46, M_PI).transitionMatrix(), linked.graph().transitionMatrix());
   // Near enough, but looking the other way.
   near.link_views_within_m = 0.46;
   near.link_views_within_rad = M_PI / 4;

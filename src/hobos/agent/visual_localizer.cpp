@@ -91,6 +91,7 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
   const vision::ImageFeatures query = vision::strongestKeypoints(image, config_.query_keys);
   const vision::ViewMapCorrespondences c = index_.match(query);
   step.location = hmm_.update(c.location_matches);  // Eqs. (1)-(3)
+  step.location_matches = c.location_matches;
   step.naive_location = c.best_location;
   if (step.location.use == vision::ObservationUse::kPredictionOnly) {
     step.why_not = "nothing matched";

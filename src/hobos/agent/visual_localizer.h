@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hobos/core/camera.h"
 #include "hobos/sim/pose2d.h"
@@ -55,6 +56,7 @@ struct VisualLocalizerConfig {
 
 struct LocalizationStep {
   vision::LocationEstimate location;  // the HMM's
+  std::vector<int> location_matches;  // its observation: C(i) of Eq. (2), per location
   int naive_location = -1;            // the best matched view's location (-1: none matched)
   bool fixed = false;                 // a fix was accepted
   sim::Pose2d fix{};                  // the fix, when there was one (accepted or not)

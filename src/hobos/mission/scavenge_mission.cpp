@@ -237,11 +237,16 @@ std::vector<double> locationCosts(const vision::ViewMap& map, const Transform& T
   return costs;
 }
 
+// Judges the robot's HMM and naive match, and steps the open-loop HMMs compared with its own.
 void judgeLocalization(const vision::ViewMap& map, const agent::LocalizationStep& step,
-                       const Transform& T_world_camera, ScavengerRun& run) {
+                       const Transform& T_world_camera,
+                       std::vector<vision::MarkovLocalizer>& compared_hmms, ScavengerRun& run) {
   const std::vector<double> costs = locationCosts(map, T_world_camera);
   if (costs.empty()) return;
   const auto right = int(std::min_element(costs.begin(), costs.end()) - costs.begin());
+  for (std::size_t k = 0; k < compared_hmms.size(); ++k)
+    run.hmm_right_by_neighbours[k] +=
+        compared_hmms[k].update(step.location_matches).location == right;
   auto samePlace = [&](int location) {
     return location >= 0 && location < int(costs.size()) &&
            costs[std::size_t(location)] <= costs[std::size_t(right)] + kSamePlaceCost;
@@ -285,6 +290,9 @@ bool ScavengeMissionConfig::isValid(std::string* error) const {
   if (!agent.isValid(&inner)) return fail("agent: " + inner);
   if (!first_run.isValid(&inner)) return fail(inner);
   if (!localizer.isValid(&inner)) return fail("localizer: " + inner);
+  for (const HmmNeighbours& n : compare_hmm_neighbours)
+    if (!(n.within_m >= 0.0) || !(n.within_rad >= 0.0 && n.within_rad <= M_PI))
+      return fail("compare_hmm_neighbours: within_m >= 0 and within_rad in [0, pi]");
   if (!deployment.isValid(&inner)) return fail("deployment: " + inner);
   if (deployment_mode == DeploymentMode::kDistributed && !distributed_deployment.isValid(&inner))
     return fail("distributed deployment: " + inner);
@@ -428,6 +436,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     sim::DriftingOdometry odometry;
     std::vector<sim::ProximitySensor> infrared;
     std::unique_ptr<agent::ScavengerAgent> agent;
+    std::vector<vision::MarkovLocalizer> compared_hmms;  // config.compare_hmm_neighbours
   };
   std::vector<Robot> robots;
   for (int i = 0; i < config.robots; ++i) {
@@ -438,16 +447,24 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
       infrared.emplace_back(c);
     }
     std::unique_ptr<agent::VisualLocalizer> localizer;
-    if (by_vision)
-      localizer = std::make_unique<agent::VisualLocalizer>(
-          first_runs[std::size_t(i)].map, T_robot_camera, camera.intrinsics(), config.localizer);
+    std::vector<vision::MarkovLocalizer> compared_hmms;
+    if (by_vision) {
+      const auto& map = first_runs[std::size_t(i)].map;
+      localizer = std::make_unique<agent::VisualLocalizer>(map, T_robot_camera, camera.intrinsics(),
+                                                           config.localizer);
+      for (const ScavengeMissionConfig::HmmNeighbours& n : config.compare_hmm_neighbours)
+        compared_hmms.emplace_back(
+            vision::linkedByPose(*map, n.within_m, n.within_rad).transitionMatrix(),
+            config.localizer.hmm);
+      result.robots[std::size_t(i)].hmm_right_by_neighbours.assign(compared_hmms.size(), 0);
+    }
     robots.push_back(Robot{
         sim::DiffDriveRobot(bodies[std::size_t(i)], run.start),
         sim::DriftingOdometry(config.odometry, config.seed * 1000 + std::uint64_t(i), run.start),
         std::move(infrared),
         std::make_unique<agent::ScavengerAgent>(RobotId(i), nav, run.tour_world, catalog,
-                                                T_robot_camera, config.agent,
-                                                std::move(localizer))});
+                                                T_robot_camera, config.agent, std::move(localizer)),
+        std::move(compared_hmms)});
   }
   for (const sim::ObjectToFind& o : world.objects) {
     ObjectReport report;
@@ -514,7 +531,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
             camera.render(scene, labels, T_world_camera, std::uint64_t(clock.tick()) * 64 + i);
         r.agent->onImage(now, greyOf(image), camera.intrinsics());
         if (const auto& step = r.agent->lastLocalization(); step && r.agent->localizer())
-          judgeLocalization(r.agent->localizer()->map(), *step, T_world_camera, result.robots[i]);
+          judgeLocalization(r.agent->localizer()->map(), *step, T_world_camera, r.compared_hmms,
+                            result.robots[i]);
       });
     }
     bool all_done = true;

@@ -80,6 +80,16 @@ struct ScavengeMissionConfig {
   ScavengeLocalization localization = ScavengeLocalization::kVision;
   FirstRunConfig first_run;  // with vision: the run that gathers the view maps
   agent::VisualLocalizerConfig localizer;
+  // With vision: more HMMs beside each robot's own, fed the same observations but open loop
+  // (they give no fixes), each with the first run's neighbours plus the links by recorded
+  // pose given here (vision::linkedByPose; 0 m: the paper's neighbours alone). Each is judged
+  // as the robot's own (ScavengerRun::hmm_right_by_neighbours): neighbour settings compared on
+  // one hunt's images.
+  struct HmmNeighbours {
+    double within_m = 0.0;
+    double within_rad = M_PI;
+  };
+  std::vector<HmmNeighbours> compare_hmm_neighbours;
   deploy::DeploymentConfig deployment;
   DeploymentMode deployment_mode = DeploymentMode::kCentralized;
   DistributedDeploymentConfig distributed_deployment;  // kDistributed (its potts: deployment's)
@@ -126,6 +136,7 @@ struct ScavengerRun {
   // ... and those whose location shows the same place: its nearest view within 0.5 of the
   // right location's by that cost (a place the tour passed twice has two locations).
   std::size_t hmm_same_place = 0, naive_same_place = 0;
+  std::vector<std::size_t> hmm_right_by_neighbours;  // per config.compare_hmm_neighbours
   net::NetStats network;
 };
 

@@ -54,6 +54,24 @@ sim::ColorImage regionsImage(const ScavengeMissionResult& result, double square_
 
 nlohmann::json vec(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// part / whole, null for nothing to share.
+nlohmann::json share(std::size_t part, std::size_t whole) {
+  return whole == 0 ? nlohmann::json(nullptr) : nlohmann::json(double(part) / double(whole));
+}
+
+// The open-loop HMMs beside the robot's own: their neighbours and their share of right images.
+nlohmann::json comparedHmms(const ScavengerRun& run, const ScavengeMissionConfig& config) {
+  nlohmann::json compared = nlohmann::json::array();
+  for (std::size_t k = 0; k < run.hmm_right_by_neighbours.size(); ++k) {
+    const ScavengeMissionConfig::HmmNeighbours& n = config.compare_hmm_neighbours[k];
+    compared.push_back(
+        {{"link_views_within_m", n.within_m},
+         {"link_views_angle_deg", n.within_rad * 180.0 / M_PI},
+         {"right_location", share(run.hmm_right_by_neighbours[k], run.localized_images)}});
+  }
+  return compared;
+}
+
 }  // namespace
 
 void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissionResult& result,
@@ -82,9 +100,6 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
   io::writeFileAtomically(dir / "objects.csv", [&](std::ostream& out) { out << csv_text; });
   nlohmann::json robots = nlohmann::json::array();
   const bool by_vision = config.localization == ScavengeLocalization::kVision;
-  const auto share = [](std::size_t part, std::size_t whole) {
-    return whole == 0 ? nlohmann::json(nullptr) : nlohmann::json(double(part) / double(whole));
-  };
   for (const ScavengerRun& run : result.robots) {
     const auto mean = [&](double total_s) {
       return run.images ? total_s / double(run.images) : 0.0;
@@ -137,7 +152,8 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
                                {"naive_same_place",
                                 share(run.naive_same_place, run.localized_images)},
                                {"fixes", run.fixes},
-                               {"fixes_refused", run.fixes_refused}}
+                               {"fixes_refused", run.fixes_refused},
+                               {"hmm_right_by_neighbours", comparedHmms(run, config)}}
               : nlohmann::json(nullptr)},
          {"hobosnet",
           {{"frames_sent", run.network.frames_sent},

@@ -79,21 +79,27 @@ ViewMap ViewMap::build(std::vector<MapView> views, const ViewMapConfig& config) 
         if (overlap) map.graph_.link(a, b);
       }
   }
-  if (config.link_views_within_m > 0.0) {
-    const double most2 = config.link_views_within_m * config.link_views_within_m;
-    const double least_cos = std::cos(std::min(config.link_views_within_rad, M_PI));
-    for (int a = 0; a < map.viewCount(); ++a)
-      for (int b = a + 1; b < map.viewCount(); ++b) {
-        const auto& pa = map.view(a).T_world_camera;
-        const auto& pb = map.view(b).T_world_camera;
-        const int la = map.locationOf(a), lb = map.locationOf(b);
-        if (!pa || !pb || la == lb || map.graph_.areNeighbours(la, lb)) continue;
-        if ((pa->translation() - pb->translation()).squaredNorm() <= most2 &&
-            pa->linear().col(2).dot(pb->linear().col(2)) >= least_cos)
-          map.graph_.link(la, lb);
-      }
-  }
+  if (config.link_views_within_m > 0.0)
+    map.graph_ = linkedByPose(map, config.link_views_within_m, config.link_views_within_rad);
   return map;
+}
+
+LocationGraph linkedByPose(const ViewMap& map, double within_m, double within_rad) {
+  LocationGraph graph = map.graph();
+  if (!(within_m > 0.0)) return graph;
+  const double most2 = within_m * within_m;
+  const double least_cos = std::cos(std::min(within_rad, M_PI));
+  for (int a = 0; a < map.viewCount(); ++a)
+    for (int b = a + 1; b < map.viewCount(); ++b) {
+      const auto& pa = map.view(a).T_world_camera;
+      const auto& pb = map.view(b).T_world_camera;
+      const int la = map.locationOf(a), lb = map.locationOf(b);
+      if (!pa || !pb || la == lb || graph.areNeighbours(la, lb)) continue;
+      if ((pa->translation() - pb->translation()).squaredNorm() <= most2 &&
+          pa->linear().col(2).dot(pb->linear().col(2)) >= least_cos)
+        graph.link(la, lb);
+    }
+  return graph;
 }
 
 }  // namespace hobos::vision

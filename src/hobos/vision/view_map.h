@@ -82,4 +82,9 @@ class ViewMap {
   std::vector<ConsecutiveMatch> consecutive_matches_;
 };
 
+// The map's graph with links added between locations that have views recorded at most
+// within_m apart with optical axes at most within_rad apart (ViewMapConfig::link_views_within_m;
+// within_m 0: the graph as it is). Views without a recorded pose are left out.
+[[nodiscard]] LocationGraph linkedByPose(const ViewMap& map, double within_m, double within_rad);
+
 }  // namespace hobos::vision
