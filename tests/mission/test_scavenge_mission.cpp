@@ -122,6 +122,16 @@ TEST(ScavengeMission, WorldsWithoutObjectsOrStartsAreRefused) {
   config.robots = 2;
   config.tour_stride = 0;
   EXPECT_THROW((void)runScavengeMission(twoRooms(), config), InputError);
+  // A compared HMM's links out of range: named.
+  ScavengeMissionConfig compared;
+  std::string error;
+  EXPECT_TRUE(compared.isValid(&error)) << error;
+  compared.compare_hmm_neighbours = {{1.0, M_PI}, {-0.5, M_PI}};
+  EXPECT_FALSE(compared.isValid(&error));
+  EXPECT_NE(error.find("compare_hmm_neighbours"), std::string::npos) << error;
+  compared.compare_hmm_neighbours = {{1.0, 4.0}};
+  EXPECT_FALSE(compared.isValid(&error));
+  EXPECT_THROW((void)runScavengeMission(twoRooms(), compared), InputError);
 }
 
 }  // namespace
