@@ -112,6 +112,32 @@ TEST(StopNavigator, ProgressIsAlongThePathSoAWayRoundAWallIsNoStall) {
   EXPECT_EQ(run.bumps, 0U);
 }
 
+TEST(StopNavigator, DrivingToAndFroBetweenTwoWaysIsNoProgress) {
+  // A partition across the room with two doors, and just past the near one a crate the plan
+  // does not show (as an object to find stood past a door in the conference hunt). A second
+  // wall makes the way through the far door 12 m long against 4 m. Sensed, the crate sends the
+  // robot to the far door; forgotten after block_memory_s, back to the near one, and so on.
+  // Each repair starts the progress afresh from the new path's length, so 0.1 m along either
+  // way is progress: the robot went to and fro until the end, its stop neither reached nor
+  // skipped (in the hunt, for 240 s). The bound on a stop's time skips it.
+  Scene scene{.start = {3.0, 1.1, 0.0}};
+  sim::WorldMesh extra = sim::boxMesh(Vec3d(4.0, 0.05, 0), Vec3d(4.1, 0.6, 1.5), "p0", false);
+  extra.append(sim::boxMesh(Vec3d(4.0, 1.6, 0), Vec3d(4.1, 2.9, 1.5), "p1", false));
+  extra.append(sim::boxMesh(Vec3d(1.5, 2.0, 0), Vec3d(4.0, 2.1, 1.5), "wall", false));
+  extra.append(sim::boxMesh(Vec3d(4.4, 0.5, 0), Vec3d(4.7, 1.7, 0.3), "crate", false));
+  scene.extra = extra;
+  for (int y = 0; y < 40; ++y)
+    if (y < 6 || (y >= 16 && y < 29)) scene.plan.set({40, y}, plan::CellState::kOccupied);
+  for (int x = 15; x < 40; ++x) scene.plan.set({x, 20}, plan::CellState::kOccupied);
+  const DriveResult run = drive({{7.0, 1.1}}, scene);
+  std::printf("  reached %zu, skipped %zu in %.1f s, %zu repairs\n", run.reached, run.skipped,
+              run.time_s, run.replans);
+  EXPECT_EQ(run.skipped, 1U);  // neither reached nor skipped in 200 s before
+  // Within the stall timeout and twice the longest path's 12 m at 0.3 m/s.
+  EXPECT_LT(run.time_s, scene.config.stall_timeout_s + 2.0 * 12.5 / 0.3);
+  EXPECT_EQ(run.bumps, 0U);
+}
+
 TEST(StopNavigator, BacksOffFromWhatItBumpsAndGoesRound) {
   // A crate 7 cm high, below the infrared beams (10 cm), across the straight line to the stop.
   const sim::WorldMesh crate =
@@ -281,6 +307,9 @@ TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAr
   EXPECT_EQ(run.reached, 1U);
   StopNavigatorConfig bad;
   bad.ir_halt_m = 1.0;  // beyond ir_block_m
+  EXPECT_THROW(StopNavigator(roomPlan(), {{1, 1}}, bad), InputError);
+  bad = {};
+  bad.stop_time_factor = 0.5;  // less time than the path needs
   EXPECT_THROW(StopNavigator(roomPlan(), {{1, 1}}, bad), InputError);
   EXPECT_THROW(StopNavigator(plan::GridMap(), {{1, 1}}), InputError);
 }

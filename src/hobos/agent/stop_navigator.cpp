@@ -35,6 +35,7 @@ bool StopNavigatorConfig::isValid(std::string* error) const {
   if (max_plan_failures < 1) return fail("max_plan_failures must be >= 1");
   if (!(retry_after_s >= 0.0)) return fail("retry_after_s must be >= 0");
   if (!(stall_timeout_s > 0.0)) return fail("stall_timeout_s must be > 0");
+  if (!(stop_time_factor >= 1.0)) return fail("stop_time_factor must be >= 1");
   return true;
 }
 
@@ -113,6 +114,9 @@ void StopNavigator::followPlannerPath() {
   }
   tracker_.setPath(path_);
   new_path_ = true;
+  double length_m = 0.0;
+  for (std::size_t i = 1; i < path_.size(); ++i) length_m += (path_[i] - path_[i - 1]).norm();
+  longest_path_m_ = std::max(longest_path_m_, length_m);
 }
 
 void StopNavigator::nextStop(bool reached) {
@@ -122,6 +126,7 @@ void StopNavigator::nextStop(bool reached) {
   failures_ = 0;
   failed_at_s_ = -1e300;
   to_go_m_ = best_to_go_m_ = kNoPath;
+  longest_path_m_ = 0.0;
   stop_started_ = false;
   path_.clear();
   state_ = next_ < stops_.size() ? NavigationState::kDriving : NavigationState::kDone;
@@ -286,12 +291,17 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   // corridor first leads away from a stop in the next room.
   if (!stop_started_) {
     stop_started_ = true;
-    progress_time_s_ = time_s;
+    progress_time_s_ = stop_begun_s_ = time_s;
   }
   if (to_go_m_ < best_to_go_m_ - 0.1) {
     best_to_go_m_ = to_go_m_;
     progress_time_s_ = time_s;
-  } else if (time_s - progress_time_s_ > config_.stall_timeout_s) {
+  }
+  const double stop_time_limit_s =
+      config_.stall_timeout_s +
+      config_.stop_time_factor * longest_path_m_ / config_.tracker.reference_speed_mps;
+  if (time_s - progress_time_s_ > config_.stall_timeout_s ||
+      time_s - stop_begun_s_ > stop_time_limit_s) {
     nextStop(false);
     return {};
   }

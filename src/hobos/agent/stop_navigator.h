@@ -7,8 +7,9 @@
 // When its bumper touches something (a door jamb missed because the pose has drifted), it
 // backs off, marks the cell it touched and repairs the path the same way.
 // At each stop the robot turns once on the spot, so that its camera sees all round. A stop
-// it cannot reach (after max_plan_failures plans, or no progress along its path for
-// stall_timeout_s) is skipped.
+// it cannot reach is skipped: after max_plan_failures plans, after no progress along its path
+// for stall_timeout_s, or when it has taken stall_timeout_s plus stop_time_factor times as
+// long as the longest path planned to it needs at the reference speed.
 
 #include <array>
 #include <limits>
@@ -47,6 +48,9 @@ struct StopNavigatorConfig {
   int max_plan_failures = 3;
   double retry_after_s = 2.0;  // a failed plan is tried again after this long (people move)
   double stall_timeout_s = 30.0;
+  // Progress along each repaired path does not show a robot sent to and fro between two ways
+  // (what blocks one forgotten before the other is done); this bound on a stop's time does.
+  double stop_time_factor = 2.0;
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
 
@@ -117,6 +121,7 @@ class StopNavigator {
   // from it), the least since the last progress, and when that was.
   static constexpr double kNoPath = std::numeric_limits<double>::infinity();
   double to_go_m_ = kNoPath, best_to_go_m_ = kNoPath, progress_time_s_ = 0.0;
+  double stop_begun_s_ = 0.0, longest_path_m_ = 0.0;  // for the bound on the stop's time
   bool stop_started_ = false, new_path_ = false;
   // The way out after a bump: turn to escape_yaw_rad_, then drive escape_sign_ (+1 forward, -1
   // back) until backing_until_s_.
