@@ -172,6 +172,9 @@ ScavengeMissionResult handMadeHunt() {
     run.true_trajectory = line(-0.5 + 1.5 * i, 1.0, 0.2);
     run.estimated_trajectory = line(-0.45 + 1.5 * i, 1.0, 0.2);
     run.odometry_trajectory = line(-0.4 + 1.5 * i, 1.1, 0.21);
+    run.localization_log = {
+        {0.5, 3, 3, 3, 0.8, true, 2, 1, {0.1, 1.0, 0.5 * M_PI}, {0.12, 1.01, 0.49 * M_PI}, ""},
+        {1.0, 4, 2, 4, 0.3, false, 0, 2, {}, {0.3, 1.0, 0.5 * M_PI}, "outliers, all of them"}};
     r.robots.push_back(std::move(run));
   }
   ObjectReport found;
@@ -224,6 +227,18 @@ TEST(ExportFiles, ScavengerHuntWritesAFloorPlanMapServerReadsAndCsvs) {
   EXPECT_EQ(objects[1][3], "r2");
   EXPECT_EQ(objects[2][0], "blue_box");
   for (const auto& row : objects) EXPECT_EQ(row.size(), objects[0].size());
+  // localization.csv: a row per image, the fix empty where there was none.
+  const auto log = test::parseCsv(test::fileText(dir / "r1" / "localization.csv"));
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[0][2], "hmm_location");
+  EXPECT_EQ(log[1][2], "3");
+  EXPECT_EQ(log[1][5], "1");
+  EXPECT_NEAR(std::stod(log[1][10]), 90.0, 1e-9);  // fix_yaw_deg
+  EXPECT_NEAR(std::stod(log[1][13]), 88.2, 1e-9);  // true_yaw_deg
+  EXPECT_EQ(log[2][5], "0");
+  EXPECT_EQ(log[2][8], "");
+  EXPECT_EQ(log[2][14], "outliers, all of them");
+  for (const auto& row : log) EXPECT_EQ(row.size(), log[0].size());
 }
 
 }  // namespace

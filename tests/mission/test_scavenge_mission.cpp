@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "hobos/core/error.h"
 #include "hobos/mission/scavenge_mission.h"
 #include "support/two_rooms.h"
@@ -71,6 +73,17 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
     EXPECT_LT(run.localization.rmse_m, 0.2) << run.name;
     // The open-loop HMM with the robot's own neighbours is the robot's HMM, image by image.
     EXPECT_EQ(run.hmm_right_by_neighbours.at(0), run.hmm_right) << run.name;
+    // Its log holds every image, and the counts are the log's.
+    ASSERT_EQ(run.localization_log.size(), run.localized_images) << run.name;
+    const auto count = [&](auto&& holds) {
+      return std::size_t(
+          std::count_if(run.localization_log.begin(), run.localization_log.end(), holds));
+    };
+    EXPECT_EQ(count([](const auto& l) { return l.hmm_location == l.right_location; }),
+              run.hmm_right);
+    EXPECT_EQ(count([](const auto& l) { return l.naive_location == l.right_location; }),
+              run.naive_right);
+    EXPECT_EQ(count([](const auto& l) { return l.fixed; }), run.fixes);
   }
   // Found objects spread over HOBOSnet: each robot knows both at the end.
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.objects_known, 2U) << run.name;

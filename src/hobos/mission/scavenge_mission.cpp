@@ -239,7 +239,7 @@ std::vector<double> locationCosts(const vision::ViewMap& map, const Transform& T
 
 // Judges the robot's HMM and naive match, and steps the open-loop HMMs compared with its own.
 void judgeLocalization(const vision::ViewMap& map, const agent::LocalizationStep& step,
-                       const Transform& T_world_camera,
+                       double time_s, const sim::Pose2d& truth, const Transform& T_world_camera,
                        std::vector<vision::MarkovLocalizer>& compared_hmms, ScavengerRun& run) {
   const std::vector<double> costs = locationCosts(map, T_world_camera);
   if (costs.empty()) return;
@@ -256,6 +256,9 @@ void judgeLocalization(const vision::ViewMap& map, const agent::LocalizationStep
   run.naive_right += step.naive_location == right;
   run.hmm_same_place += samePlace(step.location.location);
   run.naive_same_place += samePlace(step.naive_location);
+  run.localization_log.push_back({time_s, right, step.location.location, step.naive_location,
+                                  step.location.probability, step.fixed, step.rays, step.outliers,
+                                  step.fix, truth, step.why_not});
 }
 
 }  // namespace
@@ -531,8 +534,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
             camera.render(scene, labels, T_world_camera, std::uint64_t(clock.tick()) * 64 + i);
         r.agent->onImage(now, greyOf(image), camera.intrinsics());
         if (const auto& step = r.agent->lastLocalization(); step && r.agent->localizer())
-          judgeLocalization(r.agent->localizer()->map(), *step, T_world_camera, r.compared_hmms,
-                            result.robots[i]);
+          judgeLocalization(r.agent->localizer()->map(), *step, now, r.body.pose(),
+                            T_world_camera, r.compared_hmms, result.robots[i]);
       });
     }
     bool all_done = true;

@@ -110,6 +110,19 @@ struct ObjectReport {
   double error_m = 0.0;  // horizontal distance between them
 };
 
+// One hunt image's vision localization beside the truth (a robot's localization.csv).
+struct LocalizationRecord {
+  double time_s = 0.0;
+  int right_location = -1;  // the location of the map view nearest the true camera pose
+  int hmm_location = -1, naive_location = -1;
+  double hmm_probability = 0.0;  // the HMM location's posterior
+  bool fixed = false;            // a fix was accepted
+  int rays = 0, outliers = 0;
+  sim::Pose2d fix{};    // the fix, when there was one
+  sim::Pose2d truth{};  // the robot's true pose
+  std::string why_not;  // no fix: why
+};
+
 struct ScavengerRun {
   std::string name;
   sim::Pose2d start;
@@ -137,6 +150,7 @@ struct ScavengerRun {
   // right location's by that cost (a place the tour passed twice has two locations).
   std::size_t hmm_same_place = 0, naive_same_place = 0;
   std::vector<std::size_t> hmm_right_by_neighbours;  // per config.compare_hmm_neighbours
+  std::vector<LocalizationRecord> localization_log;  // per hunt image
   net::NetStats network;
 };
 

@@ -72,6 +72,28 @@ nlohmann::json comparedHmms(const ScavengerRun& run, const ScavengeMissionConfig
   return compared;
 }
 
+// One row per hunt image: what the HMM and the naive match said, the fix, and the truth.
+void writeLocalizationLog(const std::filesystem::path& file,
+                          const std::vector<LocalizationRecord>& log) {
+  std::ostringstream csv;
+  csv << "time_s,right_location,hmm_location,hmm_probability,naive_location,fixed,rays,"
+         "outliers,fix_x,fix_y,fix_yaw_deg,true_x,true_y,true_yaw_deg,why_not\n";
+  const auto deg = [](double rad) { return rad * 180.0 / M_PI; };
+  for (const LocalizationRecord& r : log) {
+    csv << r.time_s << "," << r.right_location << "," << r.hmm_location << ","
+        << r.hmm_probability << "," << r.naive_location << "," << r.fixed << "," << r.rays << ","
+        << r.outliers << ",";
+    if (r.fixed)
+      csv << r.fix.x_m << "," << r.fix.y_m << "," << deg(r.fix.yaw_rad);
+    else
+      csv << ",,";
+    csv << "," << r.truth.x_m << "," << r.truth.y_m << "," << deg(r.truth.yaw_rad) << ","
+        << io::csvField(r.why_not) << "\n";
+  }
+  const std::string text = csv.str();
+  io::writeFileAtomically(file, [&](std::ostream& out) { out << text; });
+}
+
 }  // namespace
 
 void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissionResult& result,
@@ -111,6 +133,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
                            timedPoses(run.estimated_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_odometry.tum",
                            timedPoses(run.odometry_trajectory));
+    if (by_vision) writeLocalizationLog(robot_dir / "localization.csv", run.localization_log);
     robots.push_back(
         {{"name", run.name},
          {"start", {run.start.x_m, run.start.y_m, run.start.yaw_rad}},
