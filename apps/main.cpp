@@ -624,17 +624,20 @@ int runView(const ViewOptions& o) {
 
 // Which locations of a view map the HMM takes for neighbours besides consecutive ones
 // (vision::ViewMapConfig::link_views_within_m / _rad).
-struct ViewLinkOptions {
+// The scavenger hunt's vision options, for `scavenge` and `bench scavenge`.
+struct VisionOptions {
   double within_m = 0.0;
   double within_deg = 180.0;
+  bool fix_needs_agreement = false;
 
-  void apply(vision::ViewMapConfig& c) const {
-    c.link_views_within_m = within_m;
-    c.link_views_within_rad = within_deg * M_PI / 180.0;
+  void apply(mission::ScavengeMissionConfig& c) const {
+    c.first_run.view_map.link_views_within_m = within_m;
+    c.first_run.view_map.link_views_within_rad = within_deg * M_PI / 180.0;
+    c.localizer.fix_needs_naive_agreement = fix_needs_agreement;
   }
 };
 
-void addViewLinkOptions(CLI::App& cmd, ViewLinkOptions& o) {
+void addVisionOptions(CLI::App& cmd, VisionOptions& o) {
   cmd.add_option("--link-views-within", o.within_m,
                  "vision: locations also neighbour in the HMM when views of theirs were "
                  "recorded this close, metres (0: only consecutive locations, as the paper)")
@@ -644,6 +647,9 @@ void addViewLinkOptions(CLI::App& cmd, ViewLinkOptions& o) {
                  "... and their optical axes within this angle, degrees")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
+  cmd.add_flag("--fix-needs-agreement", o.fix_needs_agreement,
+               "vision: correct the pose only when the best matched view is of the HMM's "
+               "location");
 }
 
 struct ScavengeOptions {
@@ -657,7 +663,7 @@ struct ScavengeOptions {
   std::string localization = "vision";
   fs::path floor_plan;
   std::string deploy = "centralized";
-  ViewLinkOptions view_links;
+  VisionOptions vision;
   fs::path out = "hobos-scavenge";
 };
 
@@ -699,7 +705,7 @@ void addScavengeCommand(CLI::App& app, ScavengeOptions& o) {
                   "(the robots over HOBOSnet before they start)")
       ->check(CLI::IsMember({"centralized", "distributed"}))
       ->capture_default_str();
-  addViewLinkOptions(*cmd, o.view_links);
+  addVisionOptions(*cmd, o.vision);
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
 }
 
@@ -720,7 +726,7 @@ int runScavenge(const ScavengeOptions& o) {
                                                      : mission::ScavengeLocalization::kVision;
   config.deployment_mode = o.deploy == "distributed" ? mission::DeploymentMode::kDistributed
                                                      : mission::DeploymentMode::kCentralized;
-  o.view_links.apply(config.first_run.view_map);
+  o.vision.apply(config);
   std::printf(
       "world %s: %zu objects to find, %d robot(s), %d people, %s radio, %s localization, %s "
       "deployment\n",
@@ -1009,7 +1015,7 @@ struct BenchScavengeOptions {
   int people = 6;
   std::string localization = "vision";
   double max_time_s = 1800.0;
-  ViewLinkOptions view_links;
+  VisionOptions vision;
   bool compare_hmm_neighbours = false;
   fs::path out = "hobos-bench-scavenge";
 };
@@ -1038,7 +1044,7 @@ void addBenchScavengeCommand(CLI::App& bench, BenchScavengeOptions& o) {
   cmd->add_option("--max-time", o.max_time_s, "Time limit of a mission, simulated seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  addViewLinkOptions(*cmd, o.view_links);
+  addVisionOptions(*cmd, o.vision);
   cmd->add_flag("--compare-hmm-neighbours", o.compare_hmm_neighbours,
                 "vision: beside each robot's HMM, judge open-loop HMMs on the same images with "
                 "the paper's neighbours, and with views linked within 0.5 m, 1 m, and 1 m and 45 "
@@ -1054,7 +1060,7 @@ int runBenchScavenge(const BenchScavengeOptions& o) {
   config.mission.people = o.people;
   config.mission.max_time_s = o.max_time_s;
   config.mission.first_run.max_time_s = o.max_time_s;
-  o.view_links.apply(config.mission.first_run.view_map);
+  o.vision.apply(config.mission);
   if (o.compare_hmm_neighbours)
     config.mission.compare_hmm_neighbours = {
         {0.0, M_PI}, {0.5, M_PI}, {1.0, M_PI}, {1.0, 45.0 * M_PI / 180.0}};

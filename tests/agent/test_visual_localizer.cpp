@@ -97,6 +97,40 @@ TEST(VisualLocalizer, KeepsADriftingRobotOnItsTrueTrack) {
   EXPECT_LT(median(localized_error), 0.2);
 }
 
+TEST(VisualLocalizer, ASwitchTakesFixesOnlyWhereTheBestMatchedViewIsOfTheHmmsLocation) {
+  const Scene scene;
+  const auto map = firstRun(scene);
+  VisualLocalizerConfig config;
+  config.fix_needs_naive_agreement = true;
+  VisualLocalizer localizer(map, robotCamera(), scene.camera.intrinsics(), config);
+  // Along the first run's way out; the 11th image shows a third of its own keys and all of a
+  // view of the far room (as a poster of it would): its best matched view is there, where the
+  // HMM, coming from its neighbours, cannot be.
+  int fixes = 0;
+  for (int k = 0; k < 14; ++k) {
+    const sim::Pose2d truth{1.3 + 0.2 * k, 2.2, 0.0};
+    vision::ImageFeatures image = scene.seen(truth, std::uint64_t(k));
+    if (k == 10) {
+      vision::ImageFeatures mixed = scene.seen({9.5, 2.9, M_PI}, 99);
+      for (std::size_t i = 0; i < image.size(); i += 3) {
+        mixed.keypoints.push_back(image.keypoints[i]);
+        const auto d = image.descriptor(i);
+        mixed.descriptors.insert(mixed.descriptors.end(), d.begin(), d.end());
+      }
+      image = std::move(mixed);
+    }
+    const LocalizationStep step = localizer.onImage(image, truth);
+    fixes += step.fixed;
+    const bool agree = step.naive_location == step.location.location;
+    EXPECT_EQ(agree, k != 10) << "step " << k;
+    if (!agree) {
+      EXPECT_FALSE(step.fixed);
+      EXPECT_EQ(step.why_not, "the best matched view is of another location");
+    }
+  }
+  EXPECT_GE(fixes, 10);
+}
+
 TEST(VisualLocalizer, ThePredictionsUncertaintyGrowsWithTheDistanceNotWithTheImageRate) {
   // Blind images along 10 m and a quarter turn: one every 0.1 m, or one every 2 m.
   const Scene scene;

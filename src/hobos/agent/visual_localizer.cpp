@@ -97,6 +97,10 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
     step.why_not = "nothing matched";
     return step;
   }
+  if (config_.fix_needs_naive_agreement && step.naive_location != step.location.location) {
+    step.why_not = "the best matched view is of another location";
+    return step;
+  }
   // The location's best matched views.
   std::vector<int> views = map_->viewsOf(step.location.location);
   std::sort(views.begin(), views.end(), [&](int a, int b) {

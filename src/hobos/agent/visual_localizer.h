@@ -50,6 +50,10 @@ struct VisualLocalizerConfig {
   double min_bearing_sigma_rad = 0.02;
   double heading_sigma_rad = 0.03;  // per view
   double gate_sigma = 3.0;
+  // A fix only when the best matched view is of the HMM's location: nearly every fix that set
+  // the pose wrong in the office came when the two disagreed (benchmarks.md, "Which fixes are
+  // wrong"). Off by default until closed-loop runs weigh it.
+  bool fix_needs_naive_agreement = false;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
