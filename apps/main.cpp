@@ -622,9 +622,9 @@ int runView(const ViewOptions& o) {
   return 0;
 }
 
-// Which locations of a view map the HMM takes for neighbours besides consecutive ones
-// (vision::ViewMapConfig::link_views_within_m / _rad).
-// The scavenger hunt's vision options, for `scavenge` and `bench scavenge`.
+// The scavenger hunt's vision options, for `scavenge` and `bench scavenge`: which locations of
+// a view map the HMM takes for neighbours besides consecutive ones
+// (vision::ViewMapConfig::link_views_within_m / _rad), and when a fix is taken.
 struct VisionOptions {
   double within_m = 0.0;
   double within_deg = 180.0;
