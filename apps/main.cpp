@@ -757,17 +757,18 @@ int runScavenge(const ScavengeOptions& o) {
     else
       std::printf("%s: not found\n", obj.name.c_str());
   for (const mission::ScavengerRun& run : result.robots) {
-    if (run.localized_images > 0)
+    const mission::LocalizationCounts seen = mission::countLocalization(run.localization_log);
+    const auto percent = [&](std::size_t part) {
+      return 100.0 * double(part) / double(seen.images);
+    };
+    if (seen.images > 0)
       std::printf(
           "%s: first run %.0f s, %.1f m, %zu bumps, %zu views in %zu locations; HMM right in "
           "%.0f%% of %zu images, same place in %.0f%% (naive %.0f%%, %.0f%%); %.2f m RMS off "
           "(odometry alone %.2f m)\n",
           run.name.c_str(), run.first_run_s, run.first_run_distance_m, run.first_run_bumps,
-          run.map_views, run.map_locations,
-          100.0 * double(run.hmm_right) / double(run.localized_images), run.localized_images,
-          100.0 * double(run.hmm_same_place) / double(run.localized_images),
-          100.0 * double(run.naive_right) / double(run.localized_images),
-          100.0 * double(run.naive_same_place) / double(run.localized_images),
+          run.map_views, run.map_locations, percent(seen.hmm_right), seen.images,
+          percent(seen.hmm_same_place), percent(seen.naive_right), percent(seen.naive_same_place),
           run.localization.rmse_m, run.odometry_localization.rmse_m);
     if (run.images > 0) {
       const double n = double(run.images);

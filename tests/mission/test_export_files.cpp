@@ -172,9 +172,28 @@ ScavengeMissionResult handMadeHunt() {
     run.true_trajectory = line(-0.5 + 1.5 * i, 1.0, 0.2);
     run.estimated_trajectory = line(-0.45 + 1.5 * i, 1.0, 0.2);
     run.odometry_trajectory = line(-0.4 + 1.5 * i, 1.1, 0.21);
-    run.localization_log = {
-        {0.5, 3, 3, 3, 0.8, true, 2, 1, {0.1, 1.0, 0.5 * M_PI}, {0.12, 1.01, 0.49 * M_PI}, ""},
-        {1.0, 4, 2, 4, 0.3, false, 0, 2, {}, {0.3, 1.0, 0.5 * M_PI}, "outliers, all of them"}};
+    run.localization_log = {{.time_s = 0.5,
+                             .right_location = 3,
+                             .hmm_location = 3,
+                             .naive_location = 3,
+                             .hmm_same_place = true,
+                             .naive_same_place = true,
+                             .hmm_probability = 0.8,
+                             .fixed = true,
+                             .rays = 2,
+                             .outliers = 1,
+                             .fix = {0.1, 1.0, 0.5 * M_PI},
+                             .truth = {0.12, 1.01, 0.49 * M_PI},
+                             .why_not = ""},
+                            {.time_s = 1.0,
+                             .right_location = 4,
+                             .hmm_location = 2,
+                             .naive_location = 4,
+                             .naive_same_place = true,
+                             .hmm_probability = 0.3,
+                             .outliers = 2,
+                             .truth = {0.3, 1.0, 0.5 * M_PI},
+                             .why_not = "outliers, all of them"}};
     r.robots.push_back(std::move(run));
   }
   ObjectReport found;
@@ -232,13 +251,25 @@ TEST(ExportFiles, ScavengerHuntWritesAFloorPlanMapServerReadsAndCsvs) {
   ASSERT_EQ(log.size(), 3u);
   EXPECT_EQ(log[0][2], "hmm_location");
   EXPECT_EQ(log[1][2], "3");
-  EXPECT_EQ(log[1][5], "1");
-  EXPECT_NEAR(std::stod(log[1][10]), 90.0, 1e-9);  // fix_yaw_deg
-  EXPECT_NEAR(std::stod(log[1][13]), 88.2, 1e-9);  // true_yaw_deg
-  EXPECT_EQ(log[2][5], "0");
-  EXPECT_EQ(log[2][8], "");
-  EXPECT_EQ(log[2][14], "outliers, all of them");
+  EXPECT_EQ(log[0][5], "hmm_same_place");
+  EXPECT_EQ(log[2][5], "0");                       // the HMM's location 2 is not the place
+  EXPECT_EQ(log[2][6], "1");                       // the naive 4 is
+  EXPECT_EQ(log[1][7], "1");                       // fixed
+  EXPECT_NEAR(std::stod(log[1][12]), 90.0, 1e-9);  // fix_yaw_deg
+  EXPECT_NEAR(std::stod(log[1][15]), 88.2, 1e-9);  // true_yaw_deg
+  EXPECT_EQ(log[2][7], "0");
+  EXPECT_EQ(log[2][10], "");
+  EXPECT_EQ(log[2][16], "outliers, all of them");
   for (const auto& row : log) EXPECT_EQ(row.size(), log[0].size());
+  // metrics.json: the robot's shares of its logged images.
+  const auto vision =
+      nlohmann::json::parse(test::fileText(dir / "metrics.json"))["robots"][0]["vision"];
+  EXPECT_EQ(vision["images_localized"], 2);
+  EXPECT_EQ(vision["hmm_right_location"], 0.5);
+  EXPECT_EQ(vision["naive_right_location"], 1.0);
+  EXPECT_EQ(vision["hmm_same_place"], 0.5);
+  EXPECT_EQ(vision["naive_same_place"], 1.0);
+  EXPECT_EQ(vision["fixes"], 1);
 }
 
 }  // namespace

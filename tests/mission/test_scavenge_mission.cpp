@@ -40,13 +40,15 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
     std::printf("  %s: region %d (%d squares), %zu/%zu stops, %zu skipped, %.1f m, %zu repairs\n",
                 run.name.c_str(), run.region, run.region_squares, run.stops_reached,
                 run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
-  for (const ScavengerRun& run : r.robots)
+  for (const ScavengerRun& run : r.robots) {
+    const LocalizationCounts seen = countLocalization(run.localization_log);
     std::printf(
         "  %s: first run %.0f s, %zu views, %zu locations; HMM right %zu/%zu, same place "
         "%zu (naive %zu, %zu), %zu fixes, %zu refused; %.2f m RMS off (odometry %.2f m)\n",
-        run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, run.hmm_right,
-        run.localized_images, run.hmm_same_place, run.naive_right, run.naive_same_place, run.fixes,
+        run.name.c_str(), run.first_run_s, run.map_views, run.map_locations, seen.hmm_right,
+        seen.images, seen.hmm_same_place, seen.naive_right, seen.naive_same_place, seen.fixes,
         run.fixes_refused, run.localization.rmse_m, run.odometry_localization.rmse_m);
+  }
   for (const ScavengerRun& run : r.robots)
     std::printf("  %s: open-loop HMMs right %zu (paper's neighbours), %zu (views within 1 m)\n",
                 run.name.c_str(), run.hmm_right_by_neighbours.at(0),
@@ -63,27 +65,20 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
   // Vision localization against the first run's views: the HMM's location is mostly the right
   // one, and the pose stays near the truth.
   for (const ScavengerRun& run : r.robots) {
+    const LocalizationCounts seen = countLocalization(run.localization_log);
     EXPECT_GT(run.map_locations, 2U) << run.name;
-    ASSERT_GT(run.localized_images, 20U) << run.name;
-    EXPECT_GE(double(run.hmm_right), 0.7 * double(run.localized_images)) << run.name;
-    EXPECT_GE(run.hmm_same_place, run.hmm_right) << run.name;  // the right one is the same place
-    EXPECT_GE(run.naive_same_place, run.naive_right) << run.name;
-    EXPECT_LE(run.hmm_same_place, run.localized_images) << run.name;
-    EXPECT_GT(run.fixes, run.localized_images / 2) << run.name;
+    // Every image the robot took in the hunt was localized.
+    ASSERT_GT(seen.images, 20U) << run.name;
+    EXPECT_EQ(seen.images, run.images) << run.name;
+    EXPECT_GE(double(seen.hmm_right), 0.7 * double(seen.images)) << run.name;
+    for (const LocalizationRecord& l : run.localization_log) {  // the right one is the same place
+      EXPECT_TRUE(l.hmm_same_place || l.hmm_location != l.right_location) << run.name;
+      EXPECT_TRUE(l.naive_same_place || l.naive_location != l.right_location) << run.name;
+    }
+    EXPECT_GT(seen.fixes, seen.images / 2) << run.name;
     EXPECT_LT(run.localization.rmse_m, 0.2) << run.name;
     // The open-loop HMM with the robot's own neighbours is the robot's HMM, image by image.
-    EXPECT_EQ(run.hmm_right_by_neighbours.at(0), run.hmm_right) << run.name;
-    // Its log holds every image, and the counts are the log's.
-    ASSERT_EQ(run.localization_log.size(), run.localized_images) << run.name;
-    const auto count = [&](auto&& holds) {
-      return std::size_t(
-          std::count_if(run.localization_log.begin(), run.localization_log.end(), holds));
-    };
-    EXPECT_EQ(count([](const auto& l) { return l.hmm_location == l.right_location; }),
-              run.hmm_right);
-    EXPECT_EQ(count([](const auto& l) { return l.naive_location == l.right_location; }),
-              run.naive_right);
-    EXPECT_EQ(count([](const auto& l) { return l.fixed; }), run.fixes);
+    EXPECT_EQ(run.hmm_right_by_neighbours.at(0), seen.hmm_right) << run.name;
   }
   // Found objects spread over HOBOSnet: each robot knows both at the end.
   for (const ScavengerRun& run : r.robots) EXPECT_EQ(run.objects_known, 2U) << run.name;

@@ -30,9 +30,10 @@ ScavengeRunSummary summarize(const ScavengeMissionResult& r, int robots, std::ui
     s.localization_rmse_m += run.localization.rmse_m / double(robots);
     s.odometry_rmse_m += run.odometry_localization.rmse_m / double(robots);
     s.first_run_s = std::max(s.first_run_s, run.first_run_s);
-    images += run.localized_images;
-    hmm += run.hmm_right;
-    naive += run.naive_right;
+    const LocalizationCounts seen = countLocalization(run.localization_log);
+    images += seen.images;
+    hmm += seen.hmm_right;
+    naive += seen.naive_right;
   }
   if (images > 0) {
     s.hmm_right = double(hmm) / double(images);

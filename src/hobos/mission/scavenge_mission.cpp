@@ -251,17 +251,26 @@ void judgeLocalization(const vision::ViewMap& map, const agent::LocalizationStep
     return location >= 0 && location < int(costs.size()) &&
            costs[std::size_t(location)] <= costs[std::size_t(right)] + kSamePlaceCost;
   };
-  ++run.localized_images;
-  run.hmm_right += step.location.location == right;
-  run.naive_right += step.naive_location == right;
-  run.hmm_same_place += samePlace(step.location.location);
-  run.naive_same_place += samePlace(step.naive_location);
   run.localization_log.push_back({time_s, right, step.location.location, step.naive_location,
+                                  samePlace(step.location.location), samePlace(step.naive_location),
                                   step.location.probability, step.fixed, step.rays, step.outliers,
                                   step.fix, truth, step.why_not});
 }
 
 }  // namespace
+
+LocalizationCounts countLocalization(const std::vector<LocalizationRecord>& log) {
+  LocalizationCounts c;
+  c.images = log.size();
+  for (const LocalizationRecord& r : log) {
+    c.hmm_right += r.hmm_location == r.right_location;
+    c.naive_right += r.naive_location == r.right_location;
+    c.hmm_same_place += r.hmm_same_place;
+    c.naive_same_place += r.naive_same_place;
+    c.fixes += r.fixed;
+  }
+  return c;
+}
 
 ScavengeMissionConfig::ScavengeMissionConfig() {
   camera.width_px = 640;
@@ -534,8 +543,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
             camera.render(scene, labels, T_world_camera, std::uint64_t(clock.tick()) * 64 + i);
         r.agent->onImage(now, greyOf(image), camera.intrinsics());
         if (const auto& step = r.agent->lastLocalization(); step && r.agent->localizer())
-          judgeLocalization(r.agent->localizer()->map(), *step, now, r.body.pose(),
-                            T_world_camera, r.compared_hmms, result.robots[i]);
+          judgeLocalization(r.agent->localizer()->map(), *step, now, r.body.pose(), T_world_camera,
+                            r.compared_hmms, result.robots[i]);
       });
     }
     bool all_done = true;
@@ -615,10 +624,8 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
     run.objects_known = network.transport().node(i).objects().size();
     run.localization = trajectoryError(run.true_trajectory, run.estimated_trajectory);
     run.odometry_localization = trajectoryError(run.true_trajectory, run.odometry_trajectory);
-    if (const agent::VisualLocalizer* localizer = a.localizer()) {
-      run.fixes = localizer->fixes();
+    if (const agent::VisualLocalizer* localizer = a.localizer())
       run.fixes_refused = localizer->refused();
-    }
     run.network = network.transport().node(i).stats();
   }
   result.wall_time_s =

@@ -113,8 +113,13 @@ struct ObjectReport {
 // One hunt image's vision localization beside the truth (a robot's localization.csv).
 struct LocalizationRecord {
   double time_s = 0.0;
-  int right_location = -1;  // the location of the map view nearest the true camera pose
+  // The right location: that of the map view nearest the true camera pose, by |dp| + 0.5 m per
+  // radian between the optical axes.
+  int right_location = -1;
   int hmm_location = -1, naive_location = -1;
+  // ... and whether they show the same place: their nearest view within 0.5 of the right
+  // location's by that cost (a place the tour passed twice has two locations).
+  bool hmm_same_place = false, naive_same_place = false;
   double hmm_probability = 0.0;  // the HMM location's posterior
   bool fixed = false;            // a fix was accepted
   int rays = 0, outliers = 0;
@@ -122,6 +127,14 @@ struct LocalizationRecord {
   sim::Pose2d truth{};  // the robot's true pose
   std::string why_not;  // no fix: why
 };
+
+// A localization log's images, and those whose HMM location (naive best-view location) is the
+// right one or shows the same place, and those that gave a fix.
+struct LocalizationCounts {
+  std::size_t images = 0, hmm_right = 0, naive_right = 0, hmm_same_place = 0, naive_same_place = 0,
+              fixes = 0;
+};
+[[nodiscard]] LocalizationCounts countLocalization(const std::vector<LocalizationRecord>& log);
 
 struct ScavengerRun {
   std::string name;
@@ -139,18 +152,13 @@ struct ScavengerRun {
   std::vector<StampedPose> true_trajectory, estimated_trajectory, odometry_trajectory;
   TrajectoryError localization;           // the robot's pose (as it localizes) against the truth
   TrajectoryError odometry_localization;  // its odometry alone against the truth
-  // Vision localization: the first run and the view map it gave; of the hunt's images, those
-  // whose HMM location (and naive best-view location) is the right one: the location of the
-  // map view nearest the true camera pose (|dp| + 0.5 m per radian between optical axes).
+  // Vision localization: the first run and the view map it gave, then the hunt's images.
   double first_run_s = 0.0, first_run_distance_m = 0.0;
   std::size_t first_run_bumps = 0;
   std::size_t map_views = 0, map_locations = 0;
-  std::size_t localized_images = 0, hmm_right = 0, naive_right = 0, fixes = 0, fixes_refused = 0;
-  // ... and those whose location shows the same place: its nearest view within 0.5 of the
-  // right location's by that cost (a place the tour passed twice has two locations).
-  std::size_t hmm_same_place = 0, naive_same_place = 0;
-  std::vector<std::size_t> hmm_right_by_neighbours;  // per config.compare_hmm_neighbours
   std::vector<LocalizationRecord> localization_log;  // per hunt image
+  std::size_t fixes_refused = 0;                     // images whose every view was an outlier
+  std::vector<std::size_t> hmm_right_by_neighbours;  // per config.compare_hmm_neighbours
   net::NetStats network;
 };
 

@@ -67,7 +67,7 @@ nlohmann::json comparedHmms(const ScavengerRun& run, const ScavengeMissionConfig
     compared.push_back(
         {{"link_views_within_m", n.within_m},
          {"link_views_angle_deg", n.within_rad * 180.0 / M_PI},
-         {"right_location", share(run.hmm_right_by_neighbours[k], run.localized_images)}});
+         {"right_location", share(run.hmm_right_by_neighbours[k], run.localization_log.size())}});
   }
   return compared;
 }
@@ -76,13 +76,14 @@ nlohmann::json comparedHmms(const ScavengerRun& run, const ScavengeMissionConfig
 void writeLocalizationLog(const std::filesystem::path& file,
                           const std::vector<LocalizationRecord>& log) {
   std::ostringstream csv;
-  csv << "time_s,right_location,hmm_location,hmm_probability,naive_location,fixed,rays,"
-         "outliers,fix_x,fix_y,fix_yaw_deg,true_x,true_y,true_yaw_deg,why_not\n";
+  csv << "time_s,right_location,hmm_location,hmm_probability,naive_location,hmm_same_place,"
+         "naive_same_place,fixed,rays,outliers,fix_x,fix_y,fix_yaw_deg,true_x,true_y,"
+         "true_yaw_deg,why_not\n";
   const auto deg = [](double rad) { return rad * 180.0 / M_PI; };
   for (const LocalizationRecord& r : log) {
-    csv << r.time_s << "," << r.right_location << "," << r.hmm_location << ","
-        << r.hmm_probability << "," << r.naive_location << "," << r.fixed << "," << r.rays << ","
-        << r.outliers << ",";
+    csv << r.time_s << "," << r.right_location << "," << r.hmm_location << "," << r.hmm_probability
+        << "," << r.naive_location << "," << r.hmm_same_place << "," << r.naive_same_place << ","
+        << r.fixed << "," << r.rays << "," << r.outliers << ",";
     if (r.fixed)
       csv << r.fix.x_m << "," << r.fix.y_m << "," << deg(r.fix.yaw_rad);
     else
@@ -126,6 +127,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
     const auto mean = [&](double total_s) {
       return run.images ? total_s / double(run.images) : 0.0;
     };
+    const LocalizationCounts seen = countLocalization(run.localization_log);
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
@@ -167,14 +169,12 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
                                {"first_run_bumps", run.first_run_bumps},
                                {"map_views", run.map_views},
                                {"map_locations", run.map_locations},
-                               {"images_localized", run.localized_images},
-                               {"hmm_right_location", share(run.hmm_right, run.localized_images)},
-                               {"naive_right_location",
-                                share(run.naive_right, run.localized_images)},
-                               {"hmm_same_place", share(run.hmm_same_place, run.localized_images)},
-                               {"naive_same_place",
-                                share(run.naive_same_place, run.localized_images)},
-                               {"fixes", run.fixes},
+                               {"images_localized", seen.images},
+                               {"hmm_right_location", share(seen.hmm_right, seen.images)},
+                               {"naive_right_location", share(seen.naive_right, seen.images)},
+                               {"hmm_same_place", share(seen.hmm_same_place, seen.images)},
+                               {"naive_same_place", share(seen.naive_same_place, seen.images)},
+                               {"fixes", seen.fixes},
                                {"fixes_refused", run.fixes_refused},
                                {"hmm_right_by_neighbours", comparedHmms(run, config)}}
               : nlohmann::json(nullptr)},
