@@ -777,10 +777,17 @@ int runScavenge(const ScavengeOptions& o) {
                   run.image_times.sift_s / n, run.image_times.localization_s / n,
                   run.image_times.recognition_s / n);
     }
-    std::printf("%s: region of %.0f m2, %zu/%zu stops, %.1f m driven, %zu repairs, %zu bumps%s\n",
-                run.name.c_str(), run.region_squares * config.plan_square_m * config.plan_square_m,
-                run.stops_reached, run.tour_world.size(), run.distance_m, run.replans, run.bumps,
-                run.done_reason.empty() ? "" : (", " + run.done_reason).c_str());
+    const auto stops = [&](agent::StopOutcome outcome) {
+      return agent::countStops(run.stops_done, outcome);
+    };
+    std::printf(
+        "%s: region of %.0f m2, %zu/%zu stops (skipped: %zu no progress, %zu took too long, %zu "
+        "no plan), %.1f m driven, %zu repairs, %zu bumps%s\n",
+        run.name.c_str(), run.region_squares * config.plan_square_m * config.plan_square_m,
+        stops(agent::StopOutcome::kReached), run.tour_world.size(),
+        stops(agent::StopOutcome::kNoProgress), stops(agent::StopOutcome::kTookTooLong),
+        stops(agent::StopOutcome::kNoPlan), run.distance_m, run.replans, run.bumps,
+        run.done_reason.empty() ? "" : (", " + run.done_reason).c_str());
   }
   std::printf("%s after %.1f s; %.1f s wall time; wrote %s/metrics.json\n",
               result.end_reason.c_str(), result.sim_time_s, result.wall_time_s, o.out.c_str());

@@ -18,6 +18,7 @@ namespace {
 using test::roomPlan;
 
 struct DriveResult {
+  std::vector<StopRecord> stops;  // those done with
   std::size_t reached = 0, skipped = 0, sensed = 0, replans = 0;
   std::size_t bumps = 0;
   double closest_to_obstacle_m = 1e9;
@@ -33,8 +34,8 @@ StopNavigatorConfig slowConfig() {
 // The room's walls and, if given, a column of radius 0.3 m and more geometry, which the plan
 // does not show unless it is a plan of the scene's own.
 struct Scene {
-  std::optional<Eigen::Vector2d> column;
-  std::optional<sim::WorldMesh> extra;
+  std::optional<Eigen::Vector2d> column{};
+  std::optional<sim::WorldMesh> extra{};
   plan::GridMap plan = roomPlan();
   StopNavigatorConfig config = slowConfig();
   sim::Pose2d start{0.8, 2.0, 0.0};
@@ -69,6 +70,7 @@ DriveResult drive(const std::vector<Eigen::Vector2d>& stops, const Scene& scene 
           std::min(run.closest_to_obstacle_m,
                    (Eigen::Vector2d(robot.pose().x_m, robot.pose().y_m) - *column).norm() - 0.3);
   }
+  run.stops = navigator.stopsDone();
   run.reached = navigator.stopsReached();
   run.skipped = navigator.stopsSkipped();
   run.sensed = navigator.cellsSensed();
@@ -84,6 +86,43 @@ TEST(StopNavigator, VisitsEveryStopAndLooksRound) {
   EXPECT_EQ(run.skipped, 0U);
   EXPECT_EQ(run.bumps, 0U);
   EXPECT_LT(run.time_s, 120.0);
+  // Each stop's record: reached, begun where the one before ended (a step later), the path
+  // to it planned.
+  ASSERT_EQ(run.stops.size(), 3U);
+  double ended_s = -0.05;
+  for (const StopRecord& stop : run.stops) {
+    EXPECT_EQ(stop.outcome, StopOutcome::kReached);
+    EXPECT_NEAR(stop.begun_s, ended_s + 0.05, 1e-9);
+    EXPECT_GT(stop.ended_s, stop.begun_s + 2.0 * M_PI / slowConfig().look_turn_rate_rps);
+    EXPECT_GT(stop.longest_path_m, 1.0);
+    ended_s = stop.ended_s;
+  }
+}
+
+TEST(StopNavigator, EachSkippedStopSaysWhy) {
+  // A stop in a closed room of the plan: no plan reaches it, and it is skipped after
+  // max_plan_failures tries, retry_after_s apart.
+  Scene closed;
+  for (int i = 50; i <= 70; ++i)
+    for (const plan::Cell c :
+         {plan::Cell{i, 10}, plan::Cell{i, 30}, plan::Cell{50, i - 40}, plan::Cell{70, i - 40}})
+      closed.plan.set(c, plan::CellState::kOccupied);
+  const DriveResult unplanned = drive({{6.0, 2.0}}, closed);
+  ASSERT_EQ(unplanned.stops.size(), 1U);
+  const StopRecord& no_plan = unplanned.stops[0];
+  EXPECT_EQ(no_plan.outcome, StopOutcome::kNoPlan);
+  EXPECT_NEAR(no_plan.ended_s - no_plan.begun_s,
+              (closed.config.max_plan_failures - 1) * closed.config.retry_after_s, 0.06);
+  EXPECT_EQ(no_plan.longest_path_m, 0.0);
+  // A stop behind the robot, with a stall timeout shorter than the turn to its path.
+  Scene hasty;
+  hasty.config.stall_timeout_s = 1.0;
+  const DriveResult stalled = drive({{0.4, 2.0}}, hasty);
+  ASSERT_EQ(stalled.stops.size(), 1U);
+  EXPECT_EQ(stalled.stops[0].outcome, StopOutcome::kNoProgress);
+  EXPECT_NEAR(stalled.stops[0].ended_s - stalled.stops[0].begun_s, 1.0, 0.06);
+  EXPECT_STREQ(toString(StopOutcome::kNoPlan), "no plan");
+  EXPECT_STREQ(toString(StopOutcome::kNoProgress), "no progress");
 }
 
 TEST(StopNavigator, GoesRoundAnObstacleThePlanDoesNotShow) {
@@ -132,9 +171,15 @@ TEST(StopNavigator, DrivingToAndFroBetweenTwoWaysIsNoProgress) {
   const DriveResult run = drive({{7.0, 1.1}}, scene);
   std::printf("  reached %zu, skipped %zu in %.1f s, %zu repairs\n", run.reached, run.skipped,
               run.time_s, run.replans);
-  EXPECT_EQ(run.skipped, 1U);  // neither reached nor skipped in 200 s before
-  // Within the stall timeout and twice the longest path's 12 m at 0.3 m/s.
-  EXPECT_LT(run.time_s, scene.config.stall_timeout_s + 2.0 * 12.5 / 0.3);
+  ASSERT_EQ(run.skipped, 1U);  // neither reached nor skipped in 200 s before
+  // Once it took the stall timeout plus twice the longest path at 0.3 m/s: the way through the
+  // far door from where the crate was sensed (12 m from the start).
+  const StopRecord& stop = run.stops.at(0);
+  EXPECT_EQ(stop.outcome, StopOutcome::kTookTooLong);
+  EXPECT_GT(stop.longest_path_m, 8.0);
+  EXPECT_LT(stop.longest_path_m, 12.5);
+  EXPECT_NEAR(stop.ended_s - stop.begun_s,
+              scene.config.stall_timeout_s + 2.0 * stop.longest_path_m / 0.3, 0.06);
   EXPECT_EQ(run.bumps, 0U);
 }
 

@@ -172,6 +172,9 @@ ScavengeMissionResult handMadeHunt() {
     run.true_trajectory = line(-0.5 + 1.5 * i, 1.0, 0.2);
     run.estimated_trajectory = line(-0.45 + 1.5 * i, 1.0, 0.2);
     run.odometry_trajectory = line(-0.4 + 1.5 * i, 1.1, 0.21);
+    run.tour_world = {{0.5, 1.0}, {1.5, 1.0}, {2.5, 1.5}};
+    run.stops_done = {{agent::StopOutcome::kReached, 0.0, 6.5, 1.2},
+                      {agent::StopOutcome::kTookTooLong, 6.55, 50.0, 4.0}};
     run.localization_log = {{.time_s = 0.5,
                              .right_location = 3,
                              .hmm_location = 3,
@@ -261,9 +264,23 @@ TEST(ExportFiles, ScavengerHuntWritesAFloorPlanMapServerReadsAndCsvs) {
   EXPECT_EQ(log[2][10], "");
   EXPECT_EQ(log[2][16], "outliers, all of them");
   for (const auto& row : log) EXPECT_EQ(row.size(), log[0].size());
-  // metrics.json: the robot's shares of its logged images.
-  const auto vision =
-      nlohmann::json::parse(test::fileText(dir / "metrics.json"))["robots"][0]["vision"];
+  // stops.csv: a row per stop of the tour, how and when it ended, empty for one not done.
+  const auto stops = test::parseCsv(test::fileText(dir / "r1" / "stops.csv"));
+  ASSERT_EQ(stops.size(), 4u);
+  EXPECT_EQ(stops[0][3], "outcome");
+  EXPECT_EQ(stops[1][3], "reached");
+  EXPECT_EQ(stops[2][3], "took too long");
+  EXPECT_NEAR(std::stod(stops[2][5]), 50.0, 1e-9);  // ended_s
+  EXPECT_EQ(stops[3][3], "not done");
+  EXPECT_EQ(stops[3][4], "");
+  for (const auto& row : stops) EXPECT_EQ(row.size(), stops[0].size());
+  // metrics.json: the stops by how they ended, the robot's shares of its logged images.
+  const auto r1 = nlohmann::json::parse(test::fileText(dir / "metrics.json"))["robots"][0];
+  EXPECT_EQ(r1["stops_reached"], 1);
+  EXPECT_EQ(r1["stops_skipped"], 1);
+  EXPECT_EQ(r1["stops_skipped_because"]["took_too_long"], 1);
+  EXPECT_EQ(r1["stops_skipped_because"]["no_progress"], 0);
+  const auto& vision = r1["vision"];
   EXPECT_EQ(vision["images_localized"], 2);
   EXPECT_EQ(vision["hmm_right_location"], 0.5);
   EXPECT_EQ(vision["naive_right_location"], 1.0);

@@ -256,9 +256,11 @@ TEST(ScavengeFloorPlan, AMissionOnAPlanThatIsWrongBothWays) {
               r.wall_time_s);
   std::size_t repairs = 0;
   for (const ScavengerRun& run : r.robots) {
-    std::printf("  %s: region %d (%d squares), %zu/%zu stops, %zu skipped, %.1f m, %zu repairs\n",
-                run.name.c_str(), run.region, run.region_squares, run.stops_reached,
-                run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
+    std::printf(
+        "  %s: region %d (%d squares), %zu/%zu stops reached, %zu done, %.1f m, %zu repairs\n",
+        run.name.c_str(), run.region, run.region_squares,
+        agent::countStops(run.stops_done, agent::StopOutcome::kReached), run.tour_world.size(),
+        run.stops_done.size(), run.distance_m, run.replans);
     EXPECT_EQ(run.bumps, 0u) << run.name;
     repairs += run.replans;
   }

@@ -37,9 +37,11 @@ TEST(ScavengeMission, TwoRobotsFindBothObjectsAmongPeople) {
     std::printf("  %s: found %d at %.1f s by %d, %.2f m off\n", o.name.c_str(), int(o.found),
                 o.time_s, o.robot, o.error_m);
   for (const ScavengerRun& run : r.robots)
-    std::printf("  %s: region %d (%d squares), %zu/%zu stops, %zu skipped, %.1f m, %zu repairs\n",
-                run.name.c_str(), run.region, run.region_squares, run.stops_reached,
-                run.tour_world.size(), run.stops_skipped, run.distance_m, run.replans);
+    std::printf(
+        "  %s: region %d (%d squares), %zu/%zu stops reached, %zu done, %.1f m, %zu repairs\n",
+        run.name.c_str(), run.region, run.region_squares,
+        agent::countStops(run.stops_done, agent::StopOutcome::kReached), run.tour_world.size(),
+        run.stops_done.size(), run.distance_m, run.replans);
   for (const ScavengerRun& run : r.robots) {
     const LocalizationCounts seen = countLocalization(run.localization_log);
     std::printf(

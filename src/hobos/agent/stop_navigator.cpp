@@ -13,6 +13,25 @@ constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
 
 }  // namespace
 
+const char* toString(StopOutcome outcome) {
+  switch (outcome) {
+    case StopOutcome::kReached:
+      return "reached";
+    case StopOutcome::kNoProgress:
+      return "no progress";
+    case StopOutcome::kTookTooLong:
+      return "took too long";
+    case StopOutcome::kNoPlan:
+      return "no plan";
+  }
+  return "?";
+}
+
+std::size_t countStops(const std::vector<StopRecord>& stops, StopOutcome outcome) {
+  return std::size_t(std::count_if(stops.begin(), stops.end(),
+                                   [&](const StopRecord& r) { return r.outcome == outcome; }));
+}
+
 bool StopNavigatorConfig::isValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
     if (error != nullptr) *error = why;
@@ -119,8 +138,8 @@ void StopNavigator::followPlannerPath() {
   longest_path_m_ = std::max(longest_path_m_, length_m);
 }
 
-void StopNavigator::nextStop(bool reached) {
-  (reached ? reached_ : skipped_)++;
+void StopNavigator::nextStop(double time_s, StopOutcome outcome) {
+  done_stops_.push_back({outcome, stop_begun_s_, time_s, longest_path_m_});
   ++next_;
   planned_ = false;
   failures_ = 0;
@@ -282,7 +301,7 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     turned_rad_ += std::abs(sim::wrapAngle(pose.yaw_rad - last_yaw_rad_));
     last_yaw_rad_ = pose.yaw_rad;
     if (turned_rad_ >= kTwoPi) {
-      nextStop(true);
+      nextStop(time_s, StopOutcome::kReached);
       return {};
     }
     return {0.0, config_.look_turn_rate_rps};
@@ -300,9 +319,12 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   const double stop_time_limit_s =
       config_.stall_timeout_s +
       config_.stop_time_factor * longest_path_m_ / config_.tracker.reference_speed_mps;
-  if (time_s - progress_time_s_ > config_.stall_timeout_s ||
-      time_s - stop_begun_s_ > stop_time_limit_s) {
-    nextStop(false);
+  if (time_s - progress_time_s_ > config_.stall_timeout_s) {
+    nextStop(time_s, StopOutcome::kNoProgress);
+    return {};
+  }
+  if (time_s - stop_begun_s_ > stop_time_limit_s) {
+    nextStop(time_s, StopOutcome::kTookTooLong);
     return {};
   }
   // Something right ahead: stop and turn away from the nearer side, and keep turning that way
@@ -335,7 +357,7 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     if (time_s - failed_at_s_ < config_.retry_after_s) return {};
     if (!planToStop(pose)) {
       failed_at_s_ = time_s;
-      if (++failures_ >= config_.max_plan_failures) nextStop(false);
+      if (++failures_ >= config_.max_plan_failures) nextStop(time_s, StopOutcome::kNoPlan);
       return {};
     }
   }
@@ -348,7 +370,7 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
   const double distance = (Eigen::Vector2d(pose.x_m, pose.y_m) - stops_[next_]).norm();
   if (distance < config_.stop_tolerance_m || command.done) {
     if (!config_.look_around) {
-      nextStop(true);
+      nextStop(time_s, StopOutcome::kReached);
       return {};
     }
     state_ = NavigationState::kLooking;

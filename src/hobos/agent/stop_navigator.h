@@ -63,6 +63,18 @@ struct RangeReading {
 
 enum class NavigationState : std::uint8_t { kDriving, kLooking, kDone };
 
+// How a stop of the tour ended: reached (and looked round), or skipped for one of the reasons
+// above.
+enum class StopOutcome : std::uint8_t { kReached, kNoProgress, kTookTooLong, kNoPlan };
+[[nodiscard]] const char* toString(StopOutcome outcome);
+
+struct StopRecord {
+  StopOutcome outcome = StopOutcome::kReached;
+  double begun_s = 0.0, ended_s = 0.0;  // its first step, and when it was reached or skipped
+  double longest_path_m = 0.0;          // the longest path planned to it (0: none)
+};
+[[nodiscard]] std::size_t countStops(const std::vector<StopRecord>& stops, StopOutcome outcome);
+
 class StopNavigator {
  public:
   // `floor_plan`: the known map (its geometry set, occupied cells blocked); `stops_world`: the
@@ -78,8 +90,12 @@ class StopNavigator {
 
   [[nodiscard]] NavigationState state() const { return state_; }
   [[nodiscard]] bool done() const { return state_ == NavigationState::kDone; }
-  [[nodiscard]] std::size_t stopsReached() const { return reached_; }
-  [[nodiscard]] std::size_t stopsSkipped() const { return skipped_; }
+  // The stops done with, in the tour's order.
+  [[nodiscard]] const std::vector<StopRecord>& stopsDone() const { return done_stops_; }
+  [[nodiscard]] std::size_t stopsReached() const {
+    return countStops(done_stops_, StopOutcome::kReached);
+  }
+  [[nodiscard]] std::size_t stopsSkipped() const { return done_stops_.size() - stopsReached(); }
   [[nodiscard]] std::size_t replans() const { return replans_; }
   [[nodiscard]] std::size_t cellsSensed() const { return sensed_total_; }
   [[nodiscard]] std::size_t bumps() const { return bumps_; }
@@ -97,7 +113,7 @@ class StopNavigator {
   [[nodiscard]] bool straightOnIsClear(const sim::Pose2d& pose, double distance_m) const;
   [[nodiscard]] bool bumpedNear(const Eigen::Vector2d& p_world) const;
   void followPlannerPath();  // the planner's path, in metres, to the tracker
-  void nextStop(bool reached);
+  void nextStop(double time_s, StopOutcome outcome);
   void markReadings(double time_s, const sim::Pose2d& pose,
                     const std::vector<RangeReading>& readings);
   // Marks the cell under `hit_world` as blocked until forget_at_s (or later, if marked so).
@@ -111,7 +127,8 @@ class StopNavigator {
   std::unique_ptr<plan::DStarLite> planner_;
   plan::PathTracker tracker_;
   std::vector<Eigen::Vector2d> stops_;
-  std::size_t next_ = 0, reached_ = 0, skipped_ = 0, replans_ = 0, sensed_total_ = 0, bumps_ = 0;
+  std::vector<StopRecord> done_stops_;
+  std::size_t next_ = 0, replans_ = 0, sensed_total_ = 0, bumps_ = 0;
   NavigationState state_ = NavigationState::kDriving;
   bool planned_ = false;
   int failures_ = 0;

@@ -614,8 +614,7 @@ ScavengeMissionResult runScavengeMission(const sim::World& world,
   for (std::size_t i = 0; i < n; ++i) {
     ScavengerRun& run = result.robots[i];
     const agent::ScavengerAgent& a = *robots[i].agent;
-    run.stops_reached = a.navigator().stopsReached();
-    run.stops_skipped = a.navigator().stopsSkipped();
+    run.stops_done = a.navigator().stopsDone();
     run.replans = a.navigator().replans();
     run.cells_sensed = a.navigator().cellsSensed();
     run.images = a.imagesProcessed();

@@ -141,7 +141,8 @@ struct ScavengerRun {
   sim::Pose2d start;
   int region = -1, region_squares = 0;
   std::vector<Eigen::Vector2d> tour_world;
-  std::size_t stops_reached = 0, stops_skipped = 0, replans = 0, cells_sensed = 0;
+  std::vector<agent::StopRecord> stops_done;  // the tour's stops it was done with, in order
+  std::size_t replans = 0, cells_sensed = 0;
   std::size_t images = 0;
   agent::ScavengerAgent::ImageTimes image_times;  // wall time: SIFT, localization, recognition
   double distance_m = 0.0;

@@ -72,6 +72,36 @@ nlohmann::json comparedHmms(const ScavengerRun& run, const ScavengeMissionConfig
   return compared;
 }
 
+// The skipped stops by why, keyed "no_progress", "took_too_long", "no_plan".
+nlohmann::json skippedBecause(const std::vector<agent::StopRecord>& stops) {
+  nlohmann::json why = nlohmann::json::object();
+  for (const auto outcome : {agent::StopOutcome::kNoProgress, agent::StopOutcome::kTookTooLong,
+                             agent::StopOutcome::kNoPlan}) {
+    std::string key = agent::toString(outcome);
+    std::replace(key.begin(), key.end(), ' ', '_');
+    why[key] = agent::countStops(stops, outcome);
+  }
+  return why;
+}
+
+// One row per stop of the tour: how it ended and when (empty for those not done).
+void writeStops(const std::filesystem::path& file, const ScavengerRun& run) {
+  std::ostringstream csv;
+  csv << "stop,x,y,outcome,begun_s,ended_s,longest_path_m\n";
+  for (std::size_t i = 0; i < run.tour_world.size(); ++i) {
+    csv << i + 1 << "," << run.tour_world[i].x() << "," << run.tour_world[i].y() << ",";
+    if (i < run.stops_done.size()) {
+      const agent::StopRecord& r = run.stops_done[i];
+      csv << io::csvField(agent::toString(r.outcome)) << "," << r.begun_s << "," << r.ended_s << ","
+          << r.longest_path_m << "\n";
+    } else {
+      csv << "not done,,,\n";
+    }
+  }
+  const std::string text = csv.str();
+  io::writeFileAtomically(file, [&](std::ostream& out) { out << text; });
+}
+
 // One row per hunt image: what the HMM and the naive match said, the fix, and the truth.
 void writeLocalizationLog(const std::filesystem::path& file,
                           const std::vector<LocalizationRecord>& log) {
@@ -128,6 +158,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
       return run.images ? total_s / double(run.images) : 0.0;
     };
     const LocalizationCounts seen = countLocalization(run.localization_log);
+    const std::size_t reached = agent::countStops(run.stops_done, agent::StopOutcome::kReached);
     const fs::path robot_dir = dir / run.name;
     fs::create_directories(robot_dir);
     io::writeTumTrajectory(robot_dir / "trajectory_true.tum", timedPoses(run.true_trajectory));
@@ -135,6 +166,7 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
                            timedPoses(run.estimated_trajectory));
     io::writeTumTrajectory(robot_dir / "trajectory_odometry.tum",
                            timedPoses(run.odometry_trajectory));
+    writeStops(robot_dir / "stops.csv", run);
     if (by_vision) writeLocalizationLog(robot_dir / "localization.csv", run.localization_log);
     robots.push_back(
         {{"name", run.name},
@@ -142,8 +174,9 @@ void writeScavengeOutputs(const std::filesystem::path& dir, const ScavengeMissio
          {"region", run.region},
          {"region_m2", run.region_squares * config.plan_square_m * config.plan_square_m},
          {"stops", run.tour_world.size()},
-         {"stops_reached", run.stops_reached},
-         {"stops_skipped", run.stops_skipped},
+         {"stops_reached", reached},
+         {"stops_skipped", run.stops_done.size() - reached},
+         {"stops_skipped_because", skippedBecause(run.stops_done)},
          {"distance_m", run.distance_m},
          {"replans", run.replans},
          {"cells_sensed", run.cells_sensed},
