@@ -237,9 +237,10 @@ TEST(RadioTransportTest, EveryVersionOfABusyItemArrivesOnceAndInOrder) {
       for (const NetAction& a : transport.takeDelivered(i))
         if (const auto* item = std::get_if<DeliverFleetItem>(&a)) received[i].push_back(item->key);
     for (std::size_t i = 0; i < n && t < 200.0; ++i) {
-      if (draw(rng) < 0.3)
+      if (draw(rng) < 0.3) {
         ASSERT_TRUE(transport.node(i).publishFleetItem(
             kItem, ++published[i], std::vector<std::uint8_t>(std::size_t(size(rng)), 1)));
+      }
       if (draw(rng) < 0.3)
         transport.handle(i, transport.node(i).sendPayload(RobotId((i + 1) % n), {2, 3}, t), t);
     }

@@ -49,7 +49,7 @@ struct ObjectRecognition {
   double best_matched_fraction = 0.0;  // the best view's matched keys / its keys
   int best_view = -1;                  // into ObjectDatabase::views()
   int best_view_matches = 0;
-  std::vector<FeatureMatch> best_view_match_list;  // the best view's keys (query) in the scene
+  std::vector<FeatureMatch> best_view_match_list{};  // the best view's keys (query) in the scene
 };
 
 // One result per object of the database, in objects() order; the scene is indexed once for
