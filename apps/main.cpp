@@ -629,11 +629,13 @@ struct VisionOptions {
   double within_m = 0.0;
   double within_deg = 180.0;
   bool fix_needs_agreement = false;
+  double hmm_jump = 0.0;
 
   void apply(mission::ScavengeMissionConfig& c) const {
     c.first_run.view_map.link_views_within_m = within_m;
     c.first_run.view_map.link_views_within_rad = within_deg * M_PI / 180.0;
     c.localizer.fix_needs_naive_agreement = fix_needs_agreement;
+    c.localizer.hmm.jump_probability = hmm_jump;
   }
 };
 
@@ -650,6 +652,11 @@ void addVisionOptions(CLI::App& cmd, VisionOptions& o) {
   cmd.add_flag("--fix-needs-agreement", o.fix_needs_agreement,
                "vision: correct the pose only when the best matched view is of the HMM's "
                "location");
+  cmd.add_option("--hmm-jump", o.hmm_jump,
+                 "vision: the HMM's probability of moving to any location in a step, mixed into "
+                 "Eq. (3) (0: the paper's neighbours only)")
+      ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
 }
 
 struct ScavengeOptions {

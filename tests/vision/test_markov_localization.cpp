@@ -131,6 +131,38 @@ TEST(MarkovLocalizerTest, AnImpossibleObservationRestartsFromTheLikelihood) {
   EXPECT_EQ(soft.update(at_eight).use, ObservationUse::kFull);
 }
 
+// A robot tracked along the chain's first locations is next seen far along it (a hunt's tour
+// leaving the mapping run's order). By Eq. (3) the belief moves one neighbour per frame at most,
+// towards locations that match by chance: it is not right once in the 16 frames after. With a
+// jump probability of 0.01 it is right from the third frame there (0.01 / 20 against the
+// tracked location, times the likelihood ratio of about 40 / 1.5 per frame).
+TEST(MarkovLocalizerTest, AJumpProbabilityFindsARobotThatLeftTheChainsOrder) {
+  constexpr int kLocations = 20, kFrames = 4;
+  const std::vector<int> tour{0, 1, 2, 3, 14, 15, 16, 17};
+  MarkovLocalizerConfig jumping;
+  jumping.jump_probability = 0.01;
+  for (const MarkovLocalizerConfig& config : {MarkovLocalizerConfig{}, jumping}) {
+    MarkovLocalizer hmm(LocationGraph::chain(kLocations).transitionMatrix(), config);
+    std::mt19937_64 rng(5);
+    int frame = 0, right_before = 0, first_right_after = -1;
+    for (const int truth : tour)
+      for (int k = 0; k < kFrames; ++k, ++frame) {
+        const bool right = hmm.update(chainObservation(truth, kLocations, rng)).location == truth;
+        if (truth < 14) right_before += right && frame > 0;
+        if (truth >= 14 && right && first_right_after < 0) first_right_after = frame - 16;
+      }
+    std::printf(
+        "  jump probability %.2f: right in %d of the 15 frames before, first right %d "
+        "frames after\n",
+        config.jump_probability, right_before, first_right_after);
+    EXPECT_EQ(right_before, 15);
+    if (config.jump_probability == 0.0)
+      EXPECT_EQ(first_right_after, -1);
+    else
+      EXPECT_EQ(first_right_after, 2);
+  }
+}
+
 TEST(MarkovLocalizerTest, BadInputIsRefused) {
   EXPECT_THROW(MarkovLocalizer(Eigen::MatrixXd()), InputError);
   EXPECT_THROW(MarkovLocalizer(Eigen::MatrixXd::Ones(2, 3)), InputError);
@@ -140,6 +172,9 @@ TEST(MarkovLocalizerTest, BadInputIsRefused) {
   EXPECT_THROW(MarkovLocalizer{negative}, InputError);
   MarkovLocalizerConfig bad;
   bad.likelihood_floor = 1.0;
+  EXPECT_THROW(MarkovLocalizer(Eigen::MatrixXd::Identity(2, 2), bad), InputError);
+  bad = {};
+  bad.jump_probability = -0.1;
   EXPECT_THROW(MarkovLocalizer(Eigen::MatrixXd::Identity(2, 2), bad), InputError);
   MarkovLocalizer hmm(Eigen::MatrixXd::Identity(3, 3));
   EXPECT_THROW((void)hmm.update(std::vector<int>{1, 2}), InputError);

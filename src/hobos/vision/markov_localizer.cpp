@@ -11,6 +11,10 @@ bool MarkovLocalizerConfig::isValid(std::string* error) const {
     if (error) *error = "MarkovLocalizerConfig: likelihood_floor must be in [0, 1)";
     return false;
   }
+  if (!(jump_probability >= 0.0 && jump_probability < 1.0)) {
+    if (error) *error = "MarkovLocalizerConfig: jump_probability must be in [0, 1)";
+    return false;
+  }
   return true;
 }
 
@@ -46,8 +50,11 @@ LocationEstimate MarkovLocalizer::update(std::span<const int> location_correspon
     total += double(c);
   }
 
-  // Eq. (3): the prediction by the neighbourhood constraints.
-  const Eigen::VectorXd prediction = transition_ * belief_;
+  // Eq. (3): the prediction by the neighbourhood constraints, and the optional jump anywhere.
+  Eigen::VectorXd prediction = transition_ * belief_;
+  if (config_.jump_probability > 0.0)
+    prediction = (1.0 - config_.jump_probability) * prediction / prediction.sum() +
+                 Eigen::VectorXd::Constant(n, config_.jump_probability / double(n));
   LocationEstimate estimate;
   if (total == 0.0) {
     // No match at all: Eq. (2) is undefined, the observation says nothing; predict only.

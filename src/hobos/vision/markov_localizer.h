@@ -14,7 +14,11 @@
 //    carried off, or the belief was wrong): Eq. (1) is 0 everywhere. The belief restarts from
 //    the observation likelihood (2).
 // Not in the paper: likelihood_floor mixes a uniform term into Eq. (2), so one bad frame cannot
-// set a location's probability to exactly 0. The default 0 is the paper's Eq. (2).
+// set a location's probability to exactly 0. The default 0 is the paper's Eq. (2). And
+// jump_probability mixes a uniform term into the prediction (3): a robot that leaves the
+// mapping run's order (a scavenger hunt's tour does) is found again within a few frames,
+// where by Eq. (3) alone the belief creeps one neighbour per frame towards it. The price: a
+// long occlusion by a place that looks alike can pull the belief there. The default 0 is Eq. (3).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -26,6 +30,8 @@ namespace hobos::vision {
 struct MarkovLocalizerConfig {
   // p(o | l_i) = (1 - f) C(i) / sum_j C(j) + f / N; 0 is Eq. (2).
   double likelihood_floor = 0.0;
+  // P(L_t | L_t-1) = (1 - e) A + e / N, the prediction normalized first; 0 is Eq. (3).
+  double jump_probability = 0.0;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
 };
