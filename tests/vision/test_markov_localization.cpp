@@ -32,11 +32,16 @@ std::vector<int> chainObservation(int truth, int location_count, std::mt19937_64
 // 5-7 matches, its neighbours 1-3, and a distant location that looks alike (location 10)
 // matches 20-24. The naive best-view match jumps to location 10 for the whole occlusion; the
 // HMM stays in location 3, and both are right before and after.
-TEST(MarkovLocalizerTest, TheHmmStaysRightThroughAnOcclusionThatFoolsTheNaiveMatch) {
+struct OcclusionRun {
+  int hmm_right = 0, naive_right = 0, occluded_frames = 0, naive_fooled = 0, hmm_fooled = 0;
+};
+
+OcclusionRun driveThroughTheOcclusion(const MarkovLocalizerConfig& config = {}) {
   constexpr int kLocations = 12, kFramesPerLocation = 6, kLookAlike = 10;
   std::mt19937_64 rng(42);
-  MarkovLocalizer hmm(LocationGraph::chain(kLocations).transitionMatrix());
-  int hmm_right = 0, naive_right = 0, occluded_frames = 0, naive_fooled = 0, hmm_fooled = 0;
+  MarkovLocalizer hmm(LocationGraph::chain(kLocations).transitionMatrix(), config);
+  OcclusionRun run;
+  auto& [hmm_right, naive_right, occluded_frames, naive_fooled, hmm_fooled] = run;
   int frame = 0;
   for (int truth = 0; truth < kLocations; ++truth)
     for (int k = 0; k < kFramesPerLocation; ++k, ++frame) {
@@ -63,12 +68,26 @@ TEST(MarkovLocalizerTest, TheHmmStaysRightThroughAnOcclusionThatFoolsTheNaiveMat
         hmm_fooled += estimate.location != truth;
       }
     }
+  return run;
+}
+
+TEST(MarkovLocalizerTest, TheHmmStaysRightThroughAnOcclusionThatFoolsTheNaiveMatch) {
+  const OcclusionRun run = driveThroughTheOcclusion();
   // The occlusion in location 3 lasts its 6 frames and 4 frames of location 4.
-  EXPECT_EQ(occluded_frames, 10);
-  EXPECT_EQ(naive_fooled, 10);
-  EXPECT_EQ(hmm_fooled, 0);
-  EXPECT_EQ(hmm_right, kLocations * kFramesPerLocation - 1);
-  EXPECT_EQ(naive_right, kLocations * kFramesPerLocation - 1 - 10);
+  EXPECT_EQ(run.occluded_frames, 10);
+  EXPECT_EQ(run.naive_fooled, 10);
+  EXPECT_EQ(run.hmm_fooled, 0);
+  EXPECT_EQ(run.hmm_right, 12 * 6 - 1);
+  EXPECT_EQ(run.naive_right, 12 * 6 - 1 - 10);
+  // The price of a jump probability: the look-alike pulls the belief over, the sooner the
+  // larger it is (a jump of 1e-4, 1e-3, 0.01, 0.1: fooled 0, 2, 5, 8 of the 10 frames).
+  std::vector<int> fooled;
+  for (const double jump : {1e-4, 1e-3, 0.01, 0.1}) {
+    MarkovLocalizerConfig config;
+    config.jump_probability = jump;
+    fooled.push_back(driveThroughTheOcclusion(config).hmm_fooled);
+  }
+  EXPECT_EQ(fooled, (std::vector<int>{0, 2, 5, 8}));
 }
 
 // A full occlusion (nothing matches): the step is the prediction alone, so the belief spreads
@@ -134,14 +153,16 @@ TEST(MarkovLocalizerTest, AnImpossibleObservationRestartsFromTheLikelihood) {
 // A robot tracked along the chain's first locations is next seen far along it (a hunt's tour
 // leaving the mapping run's order). By Eq. (3) the belief moves one neighbour per frame at most,
 // towards locations that match by chance: it is not right once in the 16 frames after. With a
-// jump probability of 0.01 it is right from the third frame there (0.01 / 20 against the
-// tracked location, times the likelihood ratio of about 40 / 1.5 per frame).
+// jump probability of 1e-4, 1e-3 or 0.01 it is right from the fourth, third or third frame
+// there (jump / 20 against the tracked location, times a likelihood ratio of about 40 / 1.5
+// per frame).
 TEST(MarkovLocalizerTest, AJumpProbabilityFindsARobotThatLeftTheChainsOrder) {
   constexpr int kLocations = 20, kFrames = 4;
   const std::vector<int> tour{0, 1, 2, 3, 14, 15, 16, 17};
-  MarkovLocalizerConfig jumping;
-  jumping.jump_probability = 0.01;
-  for (const MarkovLocalizerConfig& config : {MarkovLocalizerConfig{}, jumping}) {
+  std::vector<int> first_right;  // frames after the jump
+  for (const double jump : {0.0, 1e-4, 1e-3, 0.01}) {
+    MarkovLocalizerConfig config;
+    config.jump_probability = jump;
     MarkovLocalizer hmm(LocationGraph::chain(kLocations).transitionMatrix(), config);
     std::mt19937_64 rng(5);
     int frame = 0, right_before = 0, first_right_after = -1;
@@ -152,15 +173,13 @@ TEST(MarkovLocalizerTest, AJumpProbabilityFindsARobotThatLeftTheChainsOrder) {
         if (truth >= 14 && right && first_right_after < 0) first_right_after = frame - 16;
       }
     std::printf(
-        "  jump probability %.2f: right in %d of the 15 frames before, first right %d "
+        "  jump probability %g: right in %d of the 15 frames before, first right %d "
         "frames after\n",
         config.jump_probability, right_before, first_right_after);
     EXPECT_EQ(right_before, 15);
-    if (config.jump_probability == 0.0)
-      EXPECT_EQ(first_right_after, -1);
-    else
-      EXPECT_EQ(first_right_after, 2);
+    first_right.push_back(first_right_after);
   }
+  EXPECT_EQ(first_right, (std::vector<int>{-1, 3, 2, 2}));
 }
 
 TEST(MarkovLocalizerTest, BadInputIsRefused) {
