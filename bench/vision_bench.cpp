@@ -244,7 +244,7 @@ int main(int argc, char** argv) {
   std::string dataset = "../shared/data/7scenes-redkitchen";
   int map_first = 0, map_last = 299, map_stride = 2, query_first = 630, query_last = 998;
   int max_features = 400, occlusion_every = 20, occlusion_length = 6;
-  double occlusion_width = 0.5, likelihood_floor = 0.0;
+  double occlusion_width = 0.5, likelihood_floor = 0.0, jump_probability = 0.0;
   bool link_overlaps = false, index = false;
   std::string source_name = "7scenes";
   double sim_step_m = 0.5, sim_offset_m = 0.3, sim_phase = 0.25;
@@ -270,6 +270,9 @@ int main(int argc, char** argv) {
   app.add_option("--occlusion-length", occlusion_length, "frames per occlusion");
   app.add_option("--occlusion-width", occlusion_width, "band width, fraction of the image");
   app.add_option("--likelihood-floor", likelihood_floor, "0: the paper's Eq. (2)");
+  app.add_option("--hmm-jump", jump_probability,
+                 "the HMM's probability of moving to any location in a step (0: Eq. 3)")
+      ->check(CLI::Range(0.0, 0.999));
   app.add_flag("--link-overlaps", link_overlaps, "also link locations whose views match");
   app.add_flag("--index", index, "compare the view map index with matching every view");
   CLI11_PARSE(app, argc, argv);
@@ -401,6 +404,7 @@ int main(int argc, char** argv) {
       for (std::size_t o = 0; o < occlusions.size(); ++o) {
         MarkovLocalizerConfig hmm_config;
         hmm_config.likelihood_floor = likelihood_floor;
+        hmm_config.jump_probability = jump_probability;
         MarkovLocalizer hmm(graph.transitionMatrix(), hmm_config);
         Accuracy naive_all, hmm_all, naive_occluded, hmm_occluded, naive_pose, hmm_pose;
         double hmm_lag_sum = 0.0;  // truth - estimate, in location indices (mapping order)
