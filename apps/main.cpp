@@ -629,7 +629,7 @@ struct VisionOptions {
   double within_m = 0.0;
   double within_deg = 180.0;
   bool fix_needs_agreement = false;
-  double hmm_jump = 0.0;
+  double hmm_jump = mission::ScavengeMissionConfig().localizer.hmm.jump_probability;
 
   void apply(mission::ScavengeMissionConfig& c) const {
     c.first_run.view_map.link_views_within_m = within_m;

@@ -277,6 +277,9 @@ ScavengeMissionConfig::ScavengeMissionConfig() {
   camera.height_px = 480;
   agent.navigation.tracker.reference_speed_mps = 0.3;  // the ER1 is slower than a Pioneer
   agent.navigation.tracker.max_speed_mps = 0.3;
+  // The hunt's tour leaves the first run's order, where Eq. (3) alone leaves the HMM behind
+  // for minutes (benchmarks.md, "The HMM's jump probability in the hunt").
+  localizer.hmm.jump_probability = 0.01;
 }
 
 bool ScavengeMissionConfig::isValid(std::string* error) const {

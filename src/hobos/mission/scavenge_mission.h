@@ -78,8 +78,8 @@ struct ScavengeMissionConfig {
   sim::OdometryConfig odometry;
   agent::ScavengerAgentConfig agent;
   ScavengeLocalization localization = ScavengeLocalization::kVision;
-  FirstRunConfig first_run;  // with vision: the run that gathers the view maps
-  agent::VisualLocalizerConfig localizer;
+  FirstRunConfig first_run;                // with vision: the run that gathers the view maps
+  agent::VisualLocalizerConfig localizer;  // its HMM with a jump probability of 0.01 (not Eq. 3)
   // With vision: more HMMs beside each robot's own, fed the same observations but open loop
   // (they give no fixes), each with the first run's neighbours plus the links by recorded
   // pose given here (vision::linkedByPose; 0 m: the paper's neighbours alone). Each is judged
