@@ -196,7 +196,6 @@ LocalizationStep VisualLocalizer::onImage(const vision::ImageFeatures& image,
   driven_since_fix_m_ = turned_since_fix_rad_ = 0.0;
   correction_ = sim::compose(step.fix, sim::between(odometry, sim::Pose2d{}));
   step.fixed = true;
-  ++fixes_;
   return step;
 }
 

@@ -52,7 +52,8 @@ struct VisualLocalizerConfig {
   double gate_sigma = 3.0;
   // A fix only when the best matched view is of the HMM's location: nearly every fix that set
   // the pose wrong in the office came when the two disagreed (benchmarks.md, "Which fixes are
-  // wrong"). Off by default until closed-loop runs weigh it.
+  // wrong"). Off: closed loop in the office it kept one robot right and lost another
+  // (benchmarks.md, "--fix-needs-agreement in the office, closed loop").
   bool fix_needs_naive_agreement = false;
 
   [[nodiscard]] bool isValid(std::string* error = nullptr) const;
@@ -83,7 +84,6 @@ class VisualLocalizer {
   LocalizationStep onImage(const vision::ImageFeatures& image, const sim::Pose2d& odometry);
 
   [[nodiscard]] const vision::ViewMap& map() const { return *map_; }
-  [[nodiscard]] std::size_t fixes() const { return fixes_; }
   [[nodiscard]] std::size_t refused() const { return refused_; }  // every view an outlier
   // The estimate's covariance (x, y, yaw).
   [[nodiscard]] const Mat3d& covariance() const { return P_; }
@@ -101,7 +101,7 @@ class VisualLocalizer {
   Mat3d P_ = Mat3d::Zero();         // now: P_at_fix_ plus the growth since
   Mat3d P_at_fix_ = Mat3d::Zero();  // after the last fix (at first, the start's)
   double driven_since_fix_m_ = 0.0, turned_since_fix_rad_ = 0.0;
-  std::size_t fixes_ = 0, refused_ = 0;
+  std::size_t refused_ = 0;
 };
 
 }  // namespace hobos::agent
