@@ -151,14 +151,10 @@ TEST(StopNavigator, ProgressIsAlongThePathSoAWayRoundAWallIsNoStall) {
   EXPECT_EQ(run.bumps, 0U);
 }
 
-TEST(StopNavigator, DrivingToAndFroBetweenTwoWaysIsNoProgress) {
-  // A partition across the room with two doors, and just past the near one a crate the plan
-  // does not show (as an object to find stood past a door in the conference hunt). A second
-  // wall makes the way through the far door 12 m long against 4 m. Sensed, the crate sends the
-  // robot to the far door; forgotten after block_memory_s, back to the near one, and so on.
-  // Each repair starts the progress afresh from the new path's length, so 0.1 m along either
-  // way is progress: the robot went to and fro until the end, its stop neither reached nor
-  // skipped (in the hunt, for 240 s). The bound on a stop's time skips it.
+// A partition across the room with two doors, and just past the near one a crate the plan
+// does not show (as an object to find stood past a door in the conference hunt). A second wall
+// makes the way through the far door 12 m long against 4 m.
+Scene crateBehindTheNearDoor() {
   Scene scene{.start = {3.0, 1.1, 0.0}};
   sim::WorldMesh extra = sim::boxMesh(Vec3d(4.0, 0.05, 0), Vec3d(4.1, 0.6, 1.5), "p0", false);
   extra.append(sim::boxMesh(Vec3d(4.0, 1.6, 0), Vec3d(4.1, 2.9, 1.5), "p1", false));
@@ -168,6 +164,33 @@ TEST(StopNavigator, DrivingToAndFroBetweenTwoWaysIsNoProgress) {
   for (int y = 0; y < 40; ++y)
     if (y < 6 || (y >= 16 && y < 29)) scene.plan.set({40, y}, plan::CellState::kOccupied);
   for (int x = 15; x < 40; ++x) scene.plan.set({x, 20}, plan::CellState::kOccupied);
+  return scene;
+}
+
+TEST(StopNavigator, WhatIsSensedAgainSoonAfterItWasForgottenIsKeptLonger) {
+  // Sensed, the crate sends the robot to the far door. Forgotten after block_memory_s, it sends
+  // it back to the near one; sensed there again, it is kept for block_memory_again_s, long
+  // enough for the way through the far door.
+  const Scene scene = crateBehindTheNearDoor();
+  const DriveResult run = drive({{7.0, 1.1}}, scene);
+  std::printf("  reached %zu in %.1f s, %zu repairs\n", run.reached, run.time_s, run.replans);
+  ASSERT_EQ(run.reached, 1U);
+  const StopRecord& stop = run.stops.at(0);
+  EXPECT_GT(stop.longest_path_m, 8.0);  // it went by the far door
+  // Sooner than the bound on the stop's time, which skipped it before.
+  EXPECT_LT(stop.ended_s - stop.begun_s,
+            scene.config.stall_timeout_s + 2.0 * stop.longest_path_m / 0.3);
+  EXPECT_EQ(run.bumps, 0U);
+}
+
+TEST(StopNavigator, DrivingToAndFroBetweenTwoWaysIsNoProgress) {
+  // With every mark forgotten after block_memory_s, the crate sends the robot to the far door,
+  // then back to the near one, and so on. Each repair starts the progress afresh from the new
+  // path's length, so 0.1 m along either way is progress: the robot went to and fro until the
+  // end, its stop neither reached nor skipped (in the hunt, for 240 s). The bound on a stop's
+  // time skips it.
+  Scene scene = crateBehindTheNearDoor();
+  scene.config.block_memory_again_s = scene.config.block_memory_s;
   const DriveResult run = drive({{7.0, 1.1}}, scene);
   std::printf("  reached %zu, skipped %zu in %.1f s, %zu repairs\n", run.reached, run.skipped,
               run.time_s, run.replans);
@@ -355,6 +378,9 @@ TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAr
   EXPECT_THROW(StopNavigator(roomPlan(), {{1, 1}}, bad), InputError);
   bad = {};
   bad.stop_time_factor = 0.5;  // less time than the path needs
+  EXPECT_THROW(StopNavigator(roomPlan(), {{1, 1}}, bad), InputError);
+  bad = {};
+  bad.block_memory_again_s = 1.0;  // shorter than a first sighting's memory
   EXPECT_THROW(StopNavigator(roomPlan(), {{1, 1}}, bad), InputError);
   EXPECT_THROW(StopNavigator(plan::GridMap(), {{1, 1}}), InputError);
 }

@@ -43,6 +43,8 @@ bool StopNavigatorConfig::isValid(std::string* error) const {
   if (!(stop_tolerance_m > 0.0)) return fail("stop_tolerance_m must be > 0");
   if (!(ir_halt_m >= 0.0 && ir_block_m >= ir_halt_m)) return fail("0 <= ir_halt_m <= ir_block_m");
   if (!(block_memory_s > 0.0)) return fail("block_memory_s must be > 0");
+  if (!(block_memory_again_s >= block_memory_s))
+    return fail("block_memory_again_s must be >= block_memory_s");
   if (!(bump_memory_s > 0.0)) return fail("bump_memory_s must be > 0");
   if (!(ir_escape_m >= 0.0)) return fail("ir_escape_m must be >= 0");
   if (!(ir_escape_mps > 0.0)) return fail("ir_escape_mps must be > 0");
@@ -170,13 +172,17 @@ void StopNavigator::setCells(plan::Cell center, bool blocked,
     }
 }
 
-void StopNavigator::markHit(double forget_at_s, const Vec3d& hit_world,
+void StopNavigator::markHit(double time_s, double memory_s, const Vec3d& hit_world,
                             std::vector<plan::CellChange>* changes) {
   const auto cell = planner_->map().cellAt(hit_world.x(), hit_world.y());
   if (!cell) return;
   const int index = planner_->map().index(*cell);
-  const auto [it, fresh] = sensed_.try_emplace(index, forget_at_s);
-  it->second = std::max(it->second, forget_at_s);
+  if (const auto before = forgotten_.find(index); before != forgotten_.end()) {
+    if (time_s <= before->second) memory_s = std::max(memory_s, config_.block_memory_again_s);
+    forgotten_.erase(before);
+  }
+  const auto [it, fresh] = sensed_.try_emplace(index, time_s + memory_s);
+  it->second = std::max(it->second, time_s + memory_s);
   if (!fresh) return;
   ++sensed_total_;
   setCells(*cell, true, changes);
@@ -188,7 +194,7 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
   const Transform T_world_robot = sim::toTransform(pose, 0.0);
   for (const RangeReading& r : readings) {
     if (!r.range_m || *r.range_m > config_.ir_block_m) continue;
-    markHit(time_s + config_.block_memory_s,
+    markHit(time_s, config_.block_memory_s,
             T_world_robot * r.T_robot_sensor * Vec3d(*r.range_m, 0, 0), &changes);
   }
   // Marks older than the memory are forgotten: the person walked on.
@@ -196,8 +202,10 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
   std::vector<int> old;
   for (const auto& [index, forget_at_s] : sensed_)
     if (time_s > forget_at_s) old.push_back(index);
+  std::erase_if(forgotten_, [&](const auto& cell) { return time_s > cell.second; });
   for (const int index : old) {
     sensed_.erase(index);
+    forgotten_[index] = time_s + config_.block_memory_again_s;
     setCells(planner_->map().cell(index), false, &changes);
   }
   repair(time_s, pose, changes);
@@ -221,7 +229,7 @@ void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& 
   const int side = int(std::ceil(config_.robot_radius_m / step_m));
   for (int k = -side; k <= side; ++k) {
     const Vec3d mark_world = T_world_robot * (contact_robot + k * step_m * tangent);
-    markHit(time_s + config_.bump_memory_s, mark_world, &changes);
+    markHit(time_s, config_.bump_memory_s, mark_world, &changes);
     bump_marks_world_.emplace_back(time_s + config_.bump_memory_s, mark_world.head<2>());
   }
   repair(time_s, pose, changes);

@@ -3,7 +3,8 @@
 // it drives from stop to stop of its coverage tour with D* Lite on a grid of the floor plan.
 // Cells the plan does not show are free (the optimistic style); what the infrared sensors
 // meet on the way (people, furniture not on the plan) is marked blocked, and D* Lite repairs
-// the path instead of planning anew. People walk on, so a mark is forgotten after a while.
+// the path instead of planning anew. People walk on, so a mark is forgotten after a while;
+// one sensed again soon after is not a passer-by, and is kept longer.
 // When its bumper touches something (a door jamb missed because the pose has drifted), it
 // backs off, marks the cell it touched and repairs the path the same way.
 // At each stop the robot turns once on the spot, so that its camera sees all round. A stop
@@ -35,8 +36,11 @@ struct StopNavigatorConfig {
   double ir_escape_m = 0.3;       // ... then, clear, drive this far straight on (not into
                                   // what the plan blocks or the bumper marked) ...
   double ir_escape_mps = 0.15;    // ... at this speed before following the path again
-  double block_memory_s = 8.0;    // a sensed mark is forgotten after this long
-  double bump_memory_s = 60.0;    // ... and a bump's: what the sensors miss is seldom a person
+  double block_memory_s = 8.0;    // a sensed mark is forgotten after this long, ...
+  // ... but kept this long when sensed again within this long of being forgotten: what stays
+  // put is seldom a person (an object past a door, which sent the robot to and fro)
+  double block_memory_again_s = 60.0;
+  double bump_memory_s = 60.0;  // a bump's mark: what the sensors miss is seldom a person
   // After a bump the robot moves this far away from the contacts of the last
   // bump_escape_window_s: back (or forward) along its axis when that way makes at least
   // bump_escape_min_angle_rad with every one of them; otherwise it first turns on the spot to
@@ -116,8 +120,10 @@ class StopNavigator {
   void nextStop(double time_s, StopOutcome outcome);
   void markReadings(double time_s, const sim::Pose2d& pose,
                     const std::vector<RangeReading>& readings);
-  // Marks the cell under `hit_world` as blocked until forget_at_s (or later, if marked so).
-  void markHit(double forget_at_s, const Vec3d& hit_world, std::vector<plan::CellChange>* changes);
+  // Marks the cell under `hit_world` as blocked for memory_s from time_s (or longer: if marked
+  // so, or if sensed again soon after a mark there was forgotten).
+  void markHit(double time_s, double memory_s, const Vec3d& hit_world,
+               std::vector<plan::CellChange>* changes);
   // D* Lite's repair for these changes, from the robot's cell.
   void repair(double time_s, const sim::Pose2d& pose, const std::vector<plan::CellChange>& changes);
   void setCells(plan::Cell center, bool blocked, std::vector<plan::CellChange>* changes);
@@ -149,7 +155,8 @@ class StopNavigator {
   double backing_until_s_ = -1e300;
   int halt_turn_sign_ = 0;  // the way it turns from what the infrared sees (0: nothing close)
   double escaping_until_s_ = -1e300;
-  std::map<int, double> sensed_;  // cell index -> when its blocked mark is forgotten
+  std::map<int, double> sensed_;     // cell index -> when its blocked mark is forgotten
+  std::map<int, double> forgotten_;  // cell index -> until when a mark there is sensed again
   std::vector<std::pair<double, Eigen::Vector2d>> bump_marks_world_;  // (forgotten at, where)
   std::vector<Vec3d> path_;
 };
