@@ -41,8 +41,10 @@ struct Browser {
 inline Browser openInChromium(const fs::path& page, const fs::path& work) {
   const fs::path profile = work / "chromium-profile";
   const fs::path dom = work / "dom.html", log = work / "chromium.log";
+  // The timeout only ends a hung browser: rendering the page's 3-D view by SwiftShader took
+  // over 45 s of wall time on two cores busy with other work.
   const std::string command =
-      std::string("timeout 45 ") + kChromium +
+      std::string("timeout 300 ") + kChromium +
       " --headless=new --no-sandbox --user-data-dir=" + profile.string() +
       // No network: nothing in the background, and the page needs none.
       " --disable-background-networking --disable-component-update --disable-sync"
