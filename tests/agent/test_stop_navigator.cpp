@@ -8,6 +8,7 @@
 #include "hobos/core/error.h"
 #include "hobos/sim/diff_drive.h"
 #include "hobos/sim/mesh_shapes.h"
+#include "hobos/sim/moving_people.h"
 #include "hobos/sim/proximity_sensors.h"
 #include "hobos/sim/ray_caster.h"
 #include "support/room_plan.h"
@@ -39,6 +40,7 @@ struct Scene {
   plan::GridMap plan = roomPlan();
   StopNavigatorConfig config = slowConfig();
   sim::Pose2d start{0.8, 2.0, 0.0};
+  std::vector<sim::Walker> people{};  // the sensors see them; the robot does not touch them
 };
 
 // Drives the simulated robot with the navigator until done (or 200 s).
@@ -57,9 +59,17 @@ DriveResult drive(const std::vector<Eigen::Vector2d>& stops, const Scene& scene 
   const double dt = 0.05;
   std::uint64_t tick = 0;
   for (; run.time_s < 200.0 && !navigator.done(); run.time_s += dt, ++tick) {
+    std::optional<sim::RayCaster> people;
+    if (!scene.people.empty()) people.emplace(sim::peopleMesh(scene.people, run.time_s));
     std::vector<RangeReading> readings;
-    for (const sim::ProximitySensor& s : sensors)
-      readings.push_back({s.config().T_robot_sensor, s.read(caster, robot.T_world_base(), tick)});
+    for (const sim::ProximitySensor& s : sensors) {
+      std::optional<double> range = s.read(caster, robot.T_world_base(), tick);
+      if (people)
+        if (const auto p = s.read(*people, robot.T_world_base(), tick);
+            p && (!range || *p < *range))
+          range = p;
+      readings.push_back({s.config().T_robot_sensor, range});
+    }
     const sim::Velocity v = navigator.step(run.time_s, robot.pose(), readings);
     const sim::StepResult step = robot.step(dt, v, caster);
     if (step.collided)
@@ -368,6 +378,39 @@ TEST(StopNavigator, TurningOnTheSpotToItsPathWhatItSweepsPastDoesNotHaltIt) {
   // A leg 7 cm ahead of the footprint, between the two beams, is the bumper's to find (it was
   // before, too: 3 bumps).
   EXPECT_LE(bumps, 1);
+}
+
+// A partition across the room with one 0.9 m door (as between an office room and its
+// corridor), on the plan too.
+Scene oneDoor() {
+  Scene scene;
+  sim::WorldMesh extra = sim::boxMesh(Vec3d(4.0, 0.05, 0), Vec3d(4.12, 1.55, 1.5), "p0", false);
+  extra.append(sim::boxMesh(Vec3d(4.0, 2.45, 0), Vec3d(4.12, 3.95, 1.5), "p1", false));
+  scene.extra = extra;
+  for (int y = 0; y < 40; ++y)
+    if (y < 16 || y > 23)  // the cells wholly in the door are free
+      for (const int x : {40, 41}) scene.plan.set({x, y}, plan::CellState::kOccupied);
+  return scene;
+}
+
+TEST(StopNavigator, PeopleWalkingThroughTheOnlyDoorDoNotEmptyTheTour) {
+  // In the office hunt a person's route crossed the only door of the robot's room, and their
+  // marks shut the room; from there no stop had a plan, and the robot skipped 58 in a row, 4 s
+  // each. Here a person walks through the door there and back, 9.1 s each way: before, all
+  // three stops past it were skipped for no plan within 16.4 s.
+  Scene scene = oneDoor();
+  scene.start = {2.6, 2.0, 0.0};
+  scene.people = {{.name = "walker",
+                   .waypoints_world = {{1.0, 3.5}, {3.5, 2.0}, {4.6, 2.0}, {7.5, 0.5}},
+                   .speed_mps = 0.8,
+                   .radius_m = 0.2}};
+  const DriveResult run = drive({{6.0, 2.0}, {6.5, 1.0}, {6.5, 3.0}}, scene);
+  std::printf("  reached %zu, skipped %zu in %.1f s, %zu cells sensed, %zu repairs\n", run.reached,
+              run.skipped, run.time_s, run.sensed, run.replans);
+  EXPECT_EQ(run.reached, 3U);
+  EXPECT_EQ(run.skipped, 0U);
+  EXPECT_EQ(run.bumps, 0U);
+  EXPECT_LT(run.time_s, 100.0);
 }
 
 TEST(StopNavigator, AStopInsideAWallIsReachedAtItsNearestFreeCellAndBadConfigsAreRefused) {

@@ -83,8 +83,7 @@ StopNavigator::StopNavigator(const plan::GridMap& floor_plan,
   if (stops_.empty()) state_ = NavigationState::kDone;
 }
 
-std::optional<plan::Cell> StopNavigator::nearestFree(plan::Cell c) const {
-  const plan::GridMap& map = planner_->map();
+std::optional<plan::Cell> StopNavigator::nearestFree(const plan::GridMap& map, plan::Cell c) {
   for (int ring = 0; ring < std::max(map.width(), map.height()); ++ring)
     for (int dy = -ring; dy <= ring; ++dy)
       for (int dx = -ring; dx <= ring; ++dx) {
@@ -116,15 +115,19 @@ bool StopNavigator::straightOnIsClear(const sim::Pose2d& pose, double distance_m
 }
 
 bool StopNavigator::planToStop(const sim::Pose2d& pose) {
-  const plan::GridMap& map = planner_->map();
-  const auto here = map.cellAt(pose.x_m, pose.y_m);
-  const auto there = map.cellAt(stops_[next_].x(), stops_[next_].y());
-  const auto start = here ? nearestFree(*here) : std::nullopt;
-  const auto goal = there ? nearestFree(*there) : std::nullopt;
-  planned_ = start && goal && planner_->plan(*start, *goal);
+  planned_ = planOn(*planner_, pose);
   path_.clear();
   if (planned_) followPlannerPath();
   return planned_;
+}
+
+bool StopNavigator::planOn(plan::DStarLite& planner, const sim::Pose2d& pose) const {
+  const plan::GridMap& map = planner.map();
+  const auto here = map.cellAt(pose.x_m, pose.y_m);
+  const auto there = map.cellAt(stops_[next_].x(), stops_[next_].y());
+  const auto start = here ? nearestFree(map, *here) : std::nullopt;
+  const auto goal = there ? nearestFree(map, *there) : std::nullopt;
+  return start && goal && planner.plan(*start, *goal);
 }
 
 void StopNavigator::followPlannerPath() {
@@ -146,6 +149,7 @@ void StopNavigator::nextStop(double time_s, StopOutcome outcome) {
   planned_ = false;
   failures_ = 0;
   failed_at_s_ = -1e300;
+  shut_in_ = false;
   to_go_m_ = best_to_go_m_ = kNoPath;
   longest_path_m_ = 0.0;
   stop_started_ = false;
@@ -192,6 +196,7 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
                                  const std::vector<RangeReading>& readings) {
   std::vector<plan::CellChange> changes;
   const Transform T_world_robot = sim::toTransform(pose, 0.0);
+  if (shut_in_) clearAlongBeams(T_world_robot, readings, &changes);
   for (const RangeReading& r : readings) {
     if (!r.range_m || *r.range_m > config_.ir_block_m) continue;
     markHit(time_s, config_.block_memory_s,
@@ -209,6 +214,29 @@ void StopNavigator::markReadings(double time_s, const sim::Pose2d& pose,
     setCells(planner_->map().cell(index), false, &changes);
   }
   repair(time_s, pose, changes);
+}
+
+void StopNavigator::clearAlongBeams(const Transform& T_world_robot,
+                                    const std::vector<RangeReading>& readings,
+                                    std::vector<plan::CellChange>* changes) {
+  const plan::GridMap& map = planner_->map();
+  const double step_m = 0.5 * map.resolution();
+  for (const RangeReading& r : readings) {
+    // Up to a cell short of what the beam meets (its range is noisy), at most ir_block_m.
+    const double free_m = r.range_m ? std::min(*r.range_m - map.resolution(), config_.ir_block_m)
+                                    : config_.ir_block_m;
+    const Transform T_world_sensor = T_world_robot * r.T_robot_sensor;
+    for (double d_m = 0.0; d_m <= free_m; d_m += step_m) {
+      const Vec3d p_world = T_world_sensor * Vec3d(d_m, 0, 0);
+      const auto cell = map.cellAt(p_world.x(), p_world.y());
+      if (!cell) break;
+      const int index = map.index(*cell);
+      if (!sensed_.contains(index) || bumpedNear(map.centerOf(*cell))) continue;
+      sensed_.erase(index);
+      forgotten_.erase(index);  // seen gone: what is sensed there next is a newcomer
+      setCells(*cell, false, changes);
+    }
+  }
 }
 
 void StopNavigator::onBump(double time_s, const sim::Pose2d& pose, const Vec3d& contact_robot) {
@@ -362,12 +390,22 @@ sim::Velocity StopNavigator::step(double time_s, const sim::Pose2d& pose,
     return {config_.ir_escape_mps, 0.0};
   }
   if (!planned_) {
-    if (time_s - failed_at_s_ < config_.retry_after_s) return {};
+    // Shut in by its own marks, the robot turns on the spot: its beams clear what has gone.
+    const sim::Velocity waiting =
+        shut_in_ ? sim::Velocity{0.0, config_.look_turn_rate_rps} : sim::Velocity{};
+    if (time_s - failed_at_s_ < config_.retry_after_s) return waiting;
     if (!planToStop(pose)) {
       failed_at_s_ = time_s;
-      if (++failures_ >= config_.max_plan_failures) nextStop(time_s, StopOutcome::kNoPlan);
-      return {};
+      // Marks alone (a person's route across the only door, re-marked at every pass) fail
+      // every stop alike, and skipping them emptied the tour: only the floor plan having no
+      // path counts, the stall timeout bounds the rest.
+      plan::DStarLite floor_plan_only(known_);
+      shut_in_ = planOn(floor_plan_only, pose);
+      if (!shut_in_ && ++failures_ >= config_.max_plan_failures)
+        nextStop(time_s, StopOutcome::kNoPlan);
+      return waiting;
     }
+    shut_in_ = false;
   }
   const plan::TrackingCommand command = tracker_.update(pose);
   to_go_m_ = command.remaining_m + command.cross_track_m;

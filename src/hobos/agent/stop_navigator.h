@@ -4,13 +4,15 @@
 // Cells the plan does not show are free (the optimistic style); what the infrared sensors
 // meet on the way (people, furniture not on the plan) is marked blocked, and D* Lite repairs
 // the path instead of planning anew. People walk on, so a mark is forgotten after a while;
-// one sensed again soon after is not a passer-by, and is kept longer.
+// one sensed again soon after it was forgotten is not a passer-by, and is kept longer.
 // When its bumper touches something (a door jamb missed because the pose has drifted), it
 // backs off, marks the cell it touched and repairs the path the same way.
 // At each stop the robot turns once on the spot, so that its camera sees all round. A stop
-// it cannot reach is skipped: after max_plan_failures plans, after no progress along its path
-// for stall_timeout_s, or when it has taken stall_timeout_s plus stop_time_factor times as
-// long as the longest path planned to it needs at the reference speed.
+// it cannot reach is skipped: after max_plan_failures plans when the floor plan itself has no
+// path there, after no progress along its path for stall_timeout_s, or when it has taken
+// stall_timeout_s plus stop_time_factor times as long as the longest path planned to it needs
+// at the reference speed. Shut in by its marks alone, it turns on the spot, and a beam that
+// passes through a mark's cell clears it.
 
 #include <array>
 #include <limits>
@@ -108,8 +110,11 @@ class StopNavigator {
   [[nodiscard]] const plan::GridMap& map() const { return planner_->map(); }
 
  private:
-  [[nodiscard]] std::optional<plan::Cell> nearestFree(plan::Cell c) const;
+  [[nodiscard]] static std::optional<plan::Cell> nearestFree(const plan::GridMap& map,
+                                                             plan::Cell c);
   bool planToStop(const sim::Pose2d& pose);
+  // `planner`'s plan from the robot's cell (or the nearest free one) to the stop's.
+  [[nodiscard]] bool planOn(plan::DStarLite& planner, const sim::Pose2d& pose) const;
   // Whether driving distance_m straight on keeps the robot's centre off what the floor plan
   // (grown by the robot's radius) blocks and what the bumper marked, or brings it off: never
   // from free cells into blocked ones, and ending on a free one. The infrared's own marks do
@@ -120,6 +125,11 @@ class StopNavigator {
   void nextStop(double time_s, StopOutcome outcome);
   void markReadings(double time_s, const sim::Pose2d& pose,
                     const std::vector<RangeReading>& readings);
+  // A beam's marks up to what it meets (or ir_block_m) are cleared: what was there has gone
+  // (a person walked on), and a mark sensed there next is not "sensed again". Bump marks stay.
+  // Only while shut in: beams that pass a desk leg cut its marks, and the robot bumped it.
+  void clearAlongBeams(const Transform& T_world_robot, const std::vector<RangeReading>& readings,
+                       std::vector<plan::CellChange>* changes);
   // Marks the cell under `hit_world` as blocked for memory_s from time_s (or longer: if marked
   // so, or if sensed again soon after a mark there was forgotten).
   void markHit(double time_s, double memory_s, const Vec3d& hit_world,
@@ -138,6 +148,7 @@ class StopNavigator {
   NavigationState state_ = NavigationState::kDriving;
   bool planned_ = false;
   int failures_ = 0;
+  bool shut_in_ = false;  // the last plan failed for the marks alone
   double failed_at_s_ = -1e300;
   double turned_rad_ = 0.0, last_yaw_rad_ = 0.0;
   // Progress to the stop: the tracked path's length still to go (plus the robot's distance
