@@ -138,7 +138,8 @@ class GridDijkstra {
 };
 
 // How each planner is seeded, and how far over its 1 ms a goal may run (OMPL's inner search
-// does not poll its budget; with the roadmap cap an enclosed goal was observed at 0.7-1.7 s).
+// does not poll its budget; with the roadmap cap an enclosed goal was observed at 0.7-1.7 s,
+// and at 6.5 s beside four other jobs on two cores: a hang guard, not a timing test).
 template <typename Planner>
 struct Traits;
 
@@ -150,7 +151,7 @@ struct Traits<OmplLazyPrm> {
     ompl::RNG::setSeed(1000U + s);
     return std::make_unique<OmplLazyPrm>(c, std::move(f));
   }
-  static constexpr double kGoalBound_s = 5.0;
+  static constexpr double kGoalBound_s = 30.0;
   // For the success-rate tests: wide enough that a loaded machine does not turn a slow goal
   // into a failure (the 1 ms budget is measured in bench/lazy_prm_bench).
   static constexpr PlanBudget kWideBudget{1.0, 0.01};
